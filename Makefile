@@ -1,0 +1,41 @@
+# Every target sets itself up on a fresh machine: a .venv, torch (CPU wheel) first,
+# the project with [dev], then Chromium from Debian.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.rollwright-installed
+export HF_HUB_OFFLINE := 1
+export HF_HUB_DISABLE_UPDATE_CHECK := 1
+export TRANSFORMERS_NO_ADVISORY_WARNINGS := 1
+export RAY_USAGE_STATS_ENABLED := 0
+
+.PHONY: setup chromium test demo bench clean
+
+setup: $(STAMP) chromium
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+chromium:
+	@if [ -x "$${ROLLWRIGHT_CHROMIUM:-/usr/bin/chromium}" ]; then :; \
+	elif command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
+	  echo "installing Chromium from Debian (apt-get install -y chromium)"; \
+	  (apt-get install -y -q chromium >/dev/null 2>&1 || (apt-get update -q >/dev/null && apt-get install -y -q chromium >/dev/null)) \
+	  || { echo "error: could not install Chromium; install it and/or set ROLLWRIGHT_CHROMIUM=/path/to/chromium" >&2; exit 1; }; \
+	else echo "error: Chromium not found at /usr/bin/chromium; run 'apt-get install -y chromium' as root or set ROLLWRIGHT_CHROMIUM" >&2; exit 1; fi
+
+test: setup
+	$(BIN)/python -m pytest -q
+
+demo: setup
+	$(BIN)/rollwright demo
+
+bench: setup
+	$(BIN)/python -m bench
+
+clean:
+	rm -rf $(VENV) runs .pytest_cache

@@ -1,0 +1,1 @@
+"""Ray Jobs submission, cluster and KubeRay configurations, runtime_env."""

@@ -1,0 +1,1 @@
+"""rollwright's floor: the CLI, configuration (pydantic, YAML), the record schemas (pydantic + Arrow) and the parquet run store. Everything else imports from here; nothing here imports the packages above it."""
