@@ -1,24 +1,150 @@
-"""`rollwright collect | demo | submit | report` (placeholders until the pipeline issue builds them)."""
+"""`rollwright collect | demo | submit | report`: the pipeline's commands."""
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any, Optional
+
 import typer
 
-from rollwright.notbuilt import not_built
+
+def _fail(msg: str, code: int = 2) -> None:
+    typer.echo(f"rollwright: {msg}", err=True)
+    raise typer.Exit(code=code)
+
+
+def _run_guarded(fn: Any, *a: Any, **kw: Any) -> Any:
+    """Known errors become one clear line; nothing already committed is lost (the sink flushed)."""
+    from actors.errors import PipelineError
+    from rollwright.config import ConfigError
+
+    try:
+        return fn(*a, **kw)
+    except (ConfigError, PipelineError, FileNotFoundError) as e:
+        _fail(str(e))
+    except KeyboardInterrupt:
+        _fail("interrupted; what was committed stays committed (rerun with --resume)", 130)
+    except Exception as e:  # dependency errors (bad task file, unreachable server): one line, not a traceback
+        name = type(e).__name__
+        if name.endswith(("Error", "Exception")) and type(e).__module__.split(".")[0] in {
+                "tasks", "sites", "policies", "judge", "webenv", "train", "rollwright"}:
+            _fail(f"{e}")
+        raise
+
+
+def print_collect(out: dict[str, Any]) -> None:
+    st = out.get("statuses", {})
+    lines = [f"run        {out.get('out')}",
+             f"episodes   {out['episodes']} this run ({out.get('skipped_resume', 0)} skipped as committed), "
+             f"{out.get('total_committed', out['committed'])} committed in total",
+             f"steps      {out['steps']}  ({out['steps_per_s']}/s over {out['wall_s']}s)",
+             "status     " + ", ".join(f"{k} {v}" for k, v in sorted(st.items())) if st else "status     -"]
+    for name, j in out.get("judges", {}).items():
+        lines.append(f"judge {name:<5} SR {j['sr']:.3f}  CSR {j['csr']:.3f}  (n={j['n']})")
+    if out.get("examples"):
+        lines.append(f"examples   {out['examples']}")
+    if out.get("crashes") or out.get("actor_retries"):
+        lines.append(f"faults     browser crashes {out['crashes']}, actor retries {out['actor_retries']}")
+    typer.echo("\n".join(lines))
 
 
 def register(app: typer.Typer) -> None:
     @app.command("collect")
-    def collect() -> None:
-        """Not built yet: the Ray pipeline issue."""
-        not_built("collect", "the Ray pipeline issue")
+    def collect(
+        tasks: Optional[str] = typer.Option(None, "--tasks", help="bookingarena-local, generated:N:SEED, or a task file"),
+        policy: Optional[str] = typer.Option(None, "--policy", help="scripted | llm | student | module:factory"),
+        teacher: Optional[str] = typer.Option(None, "--teacher", help="URL[,URL...], vllm:MODEL or hf:PATH"),
+        model: Optional[str] = typer.Option(None, "--model", help="model name sent to the LLM server"),
+        episodes_per_task: Optional[int] = typer.Option(None, "--episodes-per-task", help="episodes per task (1)"),
+        max_steps: Optional[int] = typer.Option(None, "--max-steps", help="steps per episode (30)"),
+        screenshots: Optional[str] = typer.Option(None, "--screenshots", help="none | final | all"),
+        concurrency: Optional[int] = typer.Option(None, "--concurrency", help="episodes in flight (4)"),
+        per_pool: Optional[int] = typer.Option(None, "--per-pool", help="episodes per Chromium (8)"),
+        pools: Optional[int] = typer.Option(None, "--pools", help="browser-pool actors"),
+        address: Optional[str] = typer.Option(None, "--address", help="Ray address (default: local Ray)"),
+        sites: Optional[str] = typer.Option(None, "--sites", help="running offline sites, http://127.0.0.1:PORT"),
+        judge: Optional[str] = typer.Option(None, "--judge", help="streaming judges, e.g. rule,oracle"),
+        judge_llm: Optional[str] = typer.Option(None, "--judge-llm", help="LLM URL for llm/vlm judges"),
+        curate: bool = typer.Option(False, "--curate", help="curate examples while collecting (needs --judge)"),
+        agree: Optional[str] = typer.Option(None, "--agree", help="judges that must agree (default: all judges)"),
+        limit: Optional[int] = typer.Option(None, "--limit", help="only the first N tasks"),
+        today: Optional[str] = typer.Option(None, "--today", help="ISO date treated as today"),
+        bot_rate: Optional[float] = typer.Option(None, "--bot-rate", help="bot-check rate of started sites"),
+        out: Optional[str] = typer.Option(None, "--out", help="run folder (local path or s3://, gs://)"),
+        resume: bool = typer.Option(False, "--resume", help="skip episodes already committed in OUT"),
+        progress: Optional[str] = typer.Option(None, "--progress", help="auto | bar | lines | off"),
+        config: Optional[Path] = typer.Option(None, "--config", help="YAML file (flags override it)"),
+    ) -> None:
+        """Collect trajectories on Ray: browser pools, optional streaming judges and curation, parquet sink.
+
+        Example: rollwright collect --tasks generated:20:0 --policy scripted --judge rule,oracle --curate --out runs/a
+        """
+        from rollwright.config import load_config
+
+        overrides = dict(tasks=tasks, policy=policy, teacher=teacher, model=model,
+                         episodes_per_task=episodes_per_task, max_steps=max_steps, screenshots=screenshots,
+                         concurrency=concurrency, per_pool=per_pool, pools=pools, address=address, sites=sites,
+                         judges=judge, judge_llm=judge_llm, curate=curate or None, agree=agree, limit=limit,
+                         today=today, bot_rate=bot_rate, out=out, resume=resume or None, progress=progress)
+        cfg = _run_guarded(load_config, config, overrides)
+        if cfg.curate and not cfg.judges:
+            _fail("--curate needs --judge (e.g. --judge rule,oracle)")
+        from actors.pipeline import collect as run_collect
+
+        summary = _run_guarded(run_collect, cfg)
+        print_collect(summary)
+        if summary.get("episodes", 0) and summary["statuses"].get("error", 0) == summary["episodes"]:
+            _fail("every episode ended in error; see the trajectories' `error` field", 1)
 
     @app.command("demo")
-    def demo() -> None:
-        """Not built yet: the Ray pipeline issue."""
-        not_built("demo", "the Ray pipeline issue")
+    def demo(
+        out: Optional[str] = typer.Option(None, "--out", help="run folder (default: a fresh folder under runs/)"),
+        tasks: int = typer.Option(16, "--tasks", help="generated training tasks to collect on"),
+        concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
+        train: bool = typer.Option(True, "--train/--no-train", help="train and evaluate the student when available"),
+    ) -> None:
+        """The whole loop on this machine: offline sites, local Ray, scripted teacher, judges, curation, student.
 
-    @app.command("submit")
-    def submit() -> None:
-        """Not built yet: the Ray pipeline issue."""
-        not_built("submit", "the Ray pipeline issue")
+        Example: rollwright demo --out runs/demo
+        """
+        from actors.demo import run_demo
+
+        _run_guarded(run_demo, out=out, n_tasks=tasks, concurrency=concurrency, train=train)
+
+    @app.command("submit", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+    def submit(
+        ctx: typer.Context,
+        address: str = typer.Option("http://127.0.0.1:8265", "--address", help="Ray dashboard / Jobs API address"),
+        working_dir: Path = typer.Option(Path("."), "--working-dir", help="uploaded as the job's working_dir"),
+        pip: Optional[str] = typer.Option(None, "--pip", help="extra pip packages for the job, comma-separated"),
+        wait: bool = typer.Option(True, "--wait/--no-wait", help="follow the job's logs until it ends"),
+        timeout: float = typer.Option(3600, "--timeout", help="seconds to wait for the job"),
+    ) -> None:
+        """Submit a rollwright command to a Ray cluster through the Jobs API (runtime_env: working_dir, pip).
+
+        Example: rollwright submit --address http://HEAD:8265 -- rollwright collect --tasks generated:50:0 --out /data/r1
+        """
+        entry = list(ctx.args)
+        if not entry:
+            _fail("give the command after --, e.g. rollwright submit -- rollwright collect ...")
+        from cluster.jobs import submit_job
+
+        result = _run_guarded(submit_job, address, entry, working_dir=str(working_dir),
+                              pip=[p for p in (pip or "").split(",") if p], wait=wait, timeout_s=timeout)
+        typer.echo(f"job {result['job_id']}: {result['status']}")
+        if wait and result["status"] != "SUCCEEDED":
+            raise typer.Exit(code=1)
+
+    @app.command("report")
+    def report(
+        run: str = typer.Argument(..., help="run folder"),
+        html: bool = typer.Option(True, "--html/--no-html", help="also write RUN/report.html"),
+    ) -> None:
+        """Print a run's summary (trajectories, steps, SR/CSR per judge and site, examples) and write report.html.
+
+        Example: rollwright report runs/demo
+        """
+        from actors.report import run_report
+
+        text = _run_guarded(run_report, run, html=html)
+        typer.echo(text)

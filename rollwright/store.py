@@ -62,12 +62,19 @@ class RunStore:
         # Local files append in place (one small write is atomic enough for a
         # single writer); object stores have no append, so rewrite whole.
         if isinstance(self.fs, pafs.LocalFileSystem):
+            if os.path.exists(path) and os.path.getsize(path):
+                with open(path, "rb") as f:
+                    f.seek(-1, os.SEEK_END)
+                    if f.read(1) != b"\n":
+                        line = "\n" + line  # close a torn line left by a kill mid-append
             with open(path, "a", encoding="utf-8") as f:
                 f.write(line)
                 f.flush()
                 os.fsync(f.fileno())
             return
         old = self._read_text(path)
+        if old and not old.endswith("\n"):
+            old += "\n"
         tmp = f"{path}.tmp-{uuid.uuid4().hex[:6]}"
         with self.fs.open_output_stream(tmp) as f:
             f.write((old + line).encode())
@@ -79,6 +86,39 @@ class RunStore:
                 return f.read().decode()
         except (FileNotFoundError, OSError):
             return ""
+
+    def drop_rows_except(self, table: str, column: str, keep: set[str]) -> int:
+        """Rewrite the shards holding rows whose `column` is not in `keep`, without those rows.
+
+        Used by a resume to drop rows of a batch whose marker table never
+        committed. Each affected shard is replaced by a filtered copy (written
+        first), then the manifest is swapped in one rename; returns rows dropped."""
+        import pyarrow.compute as pc
+
+        d, dropped, lines, changed = self._dir(table), 0, [], False
+        keep_arr = pa.array(sorted(keep), type=pa.string())
+        for path in self.shards(table):
+            t = pq.read_table(path, filesystem=self.fs)
+            mask = pc.is_in(t.column(column), value_set=keep_arr)
+            kept = t.filter(mask)
+            shard = path.rsplit("/", 1)[1]
+            if kept.num_rows == t.num_rows:
+                lines.append({"shard": shard, "rows": t.num_rows})
+                continue
+            changed, dropped = True, dropped + t.num_rows - kept.num_rows
+            if kept.num_rows:
+                name = f"{shard[len('part-'):-len('.parquet')]}-r{uuid.uuid4().hex[:4]}"
+                tmp = f"{d}/.tmp-{name}.parquet"
+                with self.fs.open_output_stream(tmp) as f:
+                    pq.write_table(kept, f, compression="zstd")
+                self.fs.move(tmp, f"{d}/part-{name}.parquet")
+                lines.append({"shard": f"part-{name}.parquet", "rows": kept.num_rows})
+        if changed:
+            tmp = f"{d}/{MANIFEST}.tmp-{uuid.uuid4().hex[:6]}"
+            with self.fs.open_output_stream(tmp) as f:
+                f.write("".join(json.dumps(x) + "\n" for x in lines).encode())
+            self.fs.move(tmp, f"{d}/{MANIFEST}")
+        return dropped
 
     # ------------------------------------------------------------ reading
     def shards(self, table: str) -> list[str]:

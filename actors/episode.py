@@ -1,0 +1,213 @@
+"""One Chromium and the episodes it runs, with deadlines and crash recovery; no Ray here.
+
+Why apart from the actor: the same runner serves the BrowserPool actor and the
+plain single-process loop the benchmark compares it with, so the only
+difference measured is Ray. What it adds around `policies.episode.run_episode`:
+  - a deadline on every observe/step and on every policy call (StepTimeout),
+    and one on the whole episode (EpisodeTimeout);
+  - a browser crash restarts Chromium (once, however many episodes saw it)
+    and retries the episode as attempt + 1, up to `max_attempts`, then
+    records status `error`;
+  - a bot-check page the agent does not leave within `blocked_after`
+    observations ends the episode as `blocked`;
+  - anything else an episode raises is recorded on its trajectory.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import re
+import time
+from typing import Any
+
+from actors.errors import EpisodeBlocked, StepTimeout
+from actors.specs import EpisodeSpec, PoolSpec
+from rollwright.schema import Trajectory, traj_id
+
+_BOTCHECK = re.compile(r"verify you are (a )?human|are you a robot|bot[- ]check|captcha|unusual traffic|security check",
+                       re.I)
+
+
+def looks_like_botcheck(obs: Any) -> bool:
+    text = f"{getattr(obs, 'title', '')}\n{(getattr(obs, 'axtree', '') or '')[:2000]}"
+    return bool(_BOTCHECK.search(text))
+
+
+class GuardedSession:
+    """A session whose calls have deadlines and which watches for bot-check pages."""
+
+    def __init__(self, session: Any, step_timeout: float, blocked_after: int):
+        self._s, self._t, self._blocked_after = session, step_timeout, blocked_after
+        self.botcheck_run = 0
+        self.blocked = False
+
+    @property
+    def id(self) -> str:
+        return self._s.id
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._s, name)
+
+    async def _call(self, what: str, coro: Any) -> Any:
+        try:
+            obs = await asyncio.wait_for(coro, self._t)
+        except asyncio.TimeoutError:
+            raise StepTimeout(f"{what} took longer than {self._t:g}s") from None
+        self.botcheck_run = self.botcheck_run + 1 if looks_like_botcheck(obs) else 0
+        if self.botcheck_run >= self._blocked_after:
+            self.blocked = True
+            raise EpisodeBlocked(f"bot-check page still shown after {self.botcheck_run} observations")
+        return obs
+
+    async def observe(self, *a: Any, **kw: Any) -> Any:
+        return await self._call("observe", self._s.observe(*a, **kw))
+
+    async def step(self, *a: Any, **kw: Any) -> Any:
+        return await self._call("step", self._s.step(*a, **kw))
+
+
+class GuardedPolicy:
+    """A policy whose every decision has a deadline, and which waits out a restarting LLM server.
+
+    A ServerUnavailable (the client's own retries spent) is retried with
+    backoff for up to `server_wait_s`: the LLMServer actor restarts a dead
+    server on the same port, and a decision at temperature 0 is safe to ask again."""
+
+    def __init__(self, policy: Any, timeout: float, server_wait_s: float = 180.0):
+        self._p, self._t, self._wait = policy, timeout, server_wait_s
+        self.name = getattr(policy, "name", type(policy).__name__)
+        self.server_retries = 0
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._p, name)
+
+    async def act(self, *a: Any, **kw: Any) -> Any:
+        deadline, delay = time.monotonic() + self._wait, 1.0
+        while True:
+            try:
+                return await asyncio.wait_for(self._p.act(*a, **kw), self._t)
+            except asyncio.TimeoutError:
+                raise StepTimeout(f"policy took longer than {self._t:g}s") from None
+            except Exception as e:
+                if type(e).__name__ != "ServerUnavailable" or time.monotonic() + delay > deadline:
+                    raise
+                self.server_retries += 1
+                await asyncio.sleep(delay)
+                delay = min(delay * 2, 15.0)
+
+
+class EpisodeRunner:
+    """Owns one Chromium; `run` may be awaited by many episodes at once."""
+
+    def __init__(self, spec: PoolSpec, policy: Any):
+        self.spec, self.policy = spec, GuardedPolicy(policy, spec.step_timeout_s)
+        self.browser: Any = None
+        self._cm: Any = None
+        self._gen = 0
+        self._lock = asyncio.Lock()
+        self.crashes = 0
+
+    async def start(self) -> None:
+        from webenv import Browser
+
+        self._cm = Browser.launch(headless=True, host_map=dict(self.spec.host_map))
+        self.browser = await self._cm.__aenter__()
+        self._gen += 1
+
+    async def close(self) -> None:
+        if self._cm is not None:
+            try:
+                await asyncio.wait_for(self._cm.__aexit__(None, None, None), 30)
+            except Exception:  # closing a dead browser: nothing left to save
+                pass
+            self._cm = self.browser = None
+
+    async def _recover(self, gen: int) -> None:
+        async with self._lock:
+            if gen != self._gen:
+                return  # another episode already restarted it
+            self.crashes += 1
+            try:
+                await asyncio.wait_for(self.browser.restart(), 120)
+                self._gen += 1
+            except Exception:
+                await self.close()
+                await self.start()
+
+    def _url_policy(self) -> Any:
+        from webenv import UrlPolicy
+
+        return UrlPolicy.offline(self.spec.hosts) if self.spec.hosts else UrlPolicy()
+
+    async def _oracle(self) -> Any:
+        if not self.spec.oracle_url:
+            return None
+        from sites.oracle import OracleClient
+
+        return OracleClient(self.spec.oracle_url)
+
+    async def _attempt(self, ep: EpisodeSpec, attempt: int) -> Trajectory:
+        from policies.episode import run_episode
+
+        tid = traj_id(ep.task.task_id, self.policy.name, ep.seed, attempt)
+        session = await asyncio.wait_for(
+            self.browser.new_session(ep.task.start_url, policy=self._url_policy(),
+                                     extra_headers={"X-Rollwright-Session": tid}),
+            self.spec.step_timeout_s)
+        guarded = GuardedSession(session, self.spec.step_timeout_s, self.spec.blocked_after)
+        try:
+            traj = await asyncio.wait_for(
+                run_episode(guarded, self.policy, ep.task, max_steps=self.spec.max_steps,
+                            screenshots=self.spec.screenshots, seed=ep.seed, attempt=attempt,
+                            oracle=await self._oracle()),
+                self.spec.episode_timeout_s)
+        except asyncio.TimeoutError:
+            traj = self._failed(ep, attempt, "error", "episode_timeout",
+                                f"episode took longer than {self.spec.episode_timeout_s:g}s")
+        except EpisodeBlocked as e:
+            traj = self._failed(ep, attempt, "blocked", "botcheck", str(e))
+        finally:
+            try:
+                await asyncio.wait_for(session.close(), 10)
+            except Exception:  # a crashed browser's session cannot close; the restart cleans it
+                pass
+        if guarded.blocked and traj.status != "blocked":
+            traj = traj.model_copy(update={"status": "blocked", "end_reason": "botcheck"})
+        return traj
+
+    def _failed(self, ep: EpisodeSpec, attempt: int, status: str, reason: str, error: str) -> Trajectory:
+        return Trajectory(traj_id=traj_id(ep.task.task_id, self.policy.name, ep.seed, attempt), task=ep.task,
+                          policy=self.policy.name, seed=ep.seed, attempt=attempt, status=status,
+                          end_reason=reason, error=error)
+
+    async def run(self, ep: EpisodeSpec) -> tuple[Trajectory, int]:
+        """The episode's final trajectory and how many browser crashes it went through."""
+        from webenv import BrowserCrashed
+
+        attempt, crashes = ep.attempt, 0
+        while True:
+            gen = self._gen
+            try:
+                if self.browser is None or not self.browser.alive:
+                    raise BrowserCrashed("browser not running")
+                return await self._attempt(ep, attempt), crashes
+            except BrowserCrashed as e:
+                crashes += 1
+                await self._recover(gen)
+                if attempt + 1 - ep.attempt >= self.spec.max_attempts:
+                    return self._failed(ep, attempt, "error", "crash", f"browser crashed: {e}"), crashes
+                attempt += 1
+            except Exception as e:  # the episode boundary: record what was caught
+                return self._failed(ep, attempt, "error", type(e).__name__, f"{type(e).__name__}: {e}"), crashes
+
+
+def summarize(traj: Trajectory, crashes: int, wall_s: float, node: str = "") -> dict[str, Any]:
+    return dict(traj_id=traj.traj_id, task_id=traj.task.task_id, site=traj.task.site, seed=traj.seed,
+                attempt=traj.attempt, status=traj.status, end_reason=traj.end_reason, steps=len(traj.steps),
+                crashes=crashes, wall_s=wall_s, error=traj.error, node=node)
+
+
+async def timed_run(runner: EpisodeRunner, ep: EpisodeSpec) -> tuple[Trajectory, int, float]:
+    t0 = time.monotonic()
+    traj, crashes = await runner.run(ep)
+    return traj, crashes, time.monotonic() - t0

@@ -1,0 +1,69 @@
+"""Judge and Curator actors: the streaming stages between the browser pools and the sink.
+
+Why actors: judges for the offline web (rule, oracle) are cheap and local,
+but the llm/vlm judges wait on servers; as actors they take trajectories by
+object reference straight from the object store and run alongside the
+episodes. A judge that fails records an `unjudged` verdict with its error,
+so one bad page never stalls the run.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Any
+
+from rollwright.schema import Trajectory, Verdict
+
+
+async def _maybe_await(x: Any) -> Any:
+    return await x if inspect.isawaitable(x) else x
+
+
+class JudgeImpl:
+    def __init__(self, name: str, cfg: dict[str, Any] | None = None):
+        from judge.registry import make_judge
+
+        self.name = name
+        self.judge = make_judge(name, **(cfg or {}))
+
+    async def score(self, traj: Trajectory) -> list[Verdict]:
+        from judge.scoring import score_trajectory
+
+        try:
+            out = await _maybe_await(score_trajectory(traj, [self.judge]))
+            return list(out)
+        except Exception as e:  # a judge failure is data, not a crash of the run
+            t = max(len(traj.steps) - 1, 0)
+            return [Verdict(traj_id=traj.traj_id, judge=self.name, t=t, status="unjudged",
+                            error=f"{type(e).__name__}: {e}")]
+
+
+class CuratorImpl:
+    def __init__(self, agree: list[str], dataset: str):
+        self.agree, self.dataset = agree, dataset
+
+    async def curate(self, traj: Trajectory, *verdict_lists: list[Verdict]) -> list[Any]:
+        from judge.curate import curate
+
+        by_judge: dict[str, list[Verdict]] = {}
+        for vs in verdict_lists:
+            for v in vs:
+                by_judge.setdefault(v.judge, []).append(v)
+        try:
+            return list(await _maybe_await(curate(traj, by_judge, agree=self.agree, dataset=self.dataset)))
+        except Exception:  # curation of one odd trajectory must not stop the run; it yields no example
+            return []
+
+
+def make_judge_actor(name: str, cfg: dict[str, Any] | None = None) -> Any:
+    import ray
+
+    return ray.remote(JudgeImpl).options(num_cpus=0, max_concurrency=16, max_restarts=3,
+                                         max_task_retries=2).remote(name, cfg)
+
+
+def make_curator(agree: list[str], dataset: str) -> Any:
+    import ray
+
+    return ray.remote(CuratorImpl).options(num_cpus=0, max_concurrency=16, max_restarts=3,
+                                           max_task_retries=2).remote(agree, dataset)

@@ -1,0 +1,115 @@
+"""LLMServer: a Ray actor that owns one OpenAI-compatible server process.
+
+Why an actor: the process (`vllm serve` on GPUs, `transformers serve` on a
+CPU) needs an owner that health-checks it and restarts it when it dies, on
+the same port, so clients (which retry; actors.episode waits out a restart)
+keep their URL. vLLM servers get `num_gpus` = tensor-parallel size inside a
+placement group, so one server's GPUs are reserved together. When the user
+gives URLs, no actor starts.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Any
+
+from actors.errors import ServerFailed
+
+
+class LLMServerImpl:
+    def __init__(self, spec_json: str, check_every_s: float = 2.0, startup_timeout_s: float = 900.0):
+        from policies.server import ServerProcess
+        from policies.specs import HfServeSpec, VllmSpec
+
+        import json
+
+        data = json.loads(spec_json)
+        spec = VllmSpec.model_validate(data) if data.get("kind") == "vllm" else HfServeSpec.model_validate(data)
+        self.proc = ServerProcess(spec, startup_timeout_s=startup_timeout_s)
+        self.check_every_s = check_every_s
+        self._watch: asyncio.Task | None = None
+        self.restarts = 0
+
+    async def start(self) -> dict[str, Any]:
+        """Starts the process and waits until healthy; returns its URL and model."""
+        try:
+            await asyncio.to_thread(self.proc.start, True)
+        except Exception as e:
+            raise ServerFailed(str(e)) from None
+        if self._watch is None:
+            self._watch = asyncio.get_running_loop().create_task(self._watchdog())
+        return self.info()
+
+    def info(self) -> dict[str, Any]:
+        return {"url": self.proc.url, "model": self.proc.model, "pid": self.proc.pid, "restarts": self.restarts}
+
+    async def _watchdog(self) -> None:
+        misses = 0
+        while True:
+            await asyncio.sleep(self.check_every_s)
+            ok = self.proc.alive() and await asyncio.to_thread(self.proc.healthy, 5.0)
+            misses = 0 if ok else misses + 1
+            if misses >= (1 if not self.proc.alive() else 3):
+                self.restarts += 1
+                misses = 0
+                try:
+                    await asyncio.to_thread(self.proc.restart, True)
+                except Exception:  # the next round tries again; clients keep retrying meanwhile
+                    continue
+
+    async def kill_process(self) -> int | None:
+        """SIGKILL the server (what a crash looks like), for the server-death test."""
+        pid = self.proc.pid
+        await asyncio.to_thread(self.proc.kill)
+        return pid
+
+    async def stop(self) -> None:
+        if self._watch is not None:
+            self._watch.cancel()
+            self._watch = None
+        await asyncio.to_thread(self.proc.stop)
+
+
+def make_server(spec: Any, check_every_s: float = 2.0) -> Any:
+    """One LLMServer actor for a launch spec; vLLM servers get their GPUs in a placement group."""
+    import ray
+
+    cls = ray.remote(LLMServerImpl)
+    opts: dict[str, Any] = dict(max_restarts=3, max_concurrency=8, num_cpus=0)
+    if spec.kind == "vllm":
+        from ray.util.placement_group import placement_group
+        from ray.util.scheduling_strategies import PlacementGroupSchedulingStrategy
+
+        tp = spec.tensor_parallel_size
+        pg = placement_group([{"GPU": tp, "CPU": 1}], strategy="STRICT_PACK")
+        ray.get(pg.ready(), timeout=600)
+        opts.update(num_gpus=tp, num_cpus=1,
+                    scheduling_strategy=PlacementGroupSchedulingStrategy(pg, placement_group_bundle_index=0))
+    return cls.options(**opts).remote(spec.model_dump_json(), check_every_s)
+
+
+def start_servers(spec_text: str | None, adapter: str | None = None) -> tuple[list[str], list[Any], str | None]:
+    """URLs for a teacher spec: given URLs as they are, or LLMServer actors (one per replica) started and healthy."""
+    import ray
+
+    from policies.specs import UrlSpec, VllmSpec, parse_teacher_spec
+
+    if not spec_text:
+        raise ServerFailed("policy llm needs --teacher URL[,URL...], vllm:MODEL or hf:PATH")
+    spec = parse_teacher_spec(spec_text)
+    if isinstance(spec, UrlSpec):
+        return spec.urls, [], spec.model
+    if adapter and isinstance(spec, VllmSpec) and not spec.lora_modules:
+        spec = spec.model_copy(update={"lora_modules": {"student": adapter}})
+    actors = [make_server(spec) for _ in range(spec.replicas)]
+    try:
+        infos = ray.get([a.start.remote() for a in actors], timeout=spec_startup_s(spec))
+    except Exception:
+        for a in actors:
+            ray.kill(a, no_restart=True)
+        raise
+    return [i["url"] for i in infos], actors, infos[0]["model"]
+
+
+def spec_startup_s(spec: Any) -> float:
+    return 1200.0 if spec.kind == "vllm" else 600.0

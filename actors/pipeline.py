@@ -1,0 +1,269 @@
+"""The driver: streams episodes through browser pools, judges, the curator and the sink.
+
+Why bounded windows: the driver never holds more than `concurrency` episodes
+in flight, `judge_window` trajectories between the pools and the sink, and
+`sink_window` rows the sink has not committed; new episodes wait for room.
+Trajectories (screenshots and all) move between actors by object reference;
+the driver sees only small summaries, so its memory does not grow with the
+run. Exactly-once: an episode counts as done when its trajectory is committed
+(actors.sink); a resume skips those and repairs what a kill left half done.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from actors.resources import Resources, bring_up
+from actors.sink import committed_keys, repair
+from actors.specs import EpisodeSpec
+from rollwright.config import CollectConfig
+from rollwright.progress import Progress
+from rollwright.schema import Trajectory, traj_id
+from rollwright.store import RunStore
+
+
+@dataclass
+class _Episode:
+    spec: EpisodeSpec
+    pool: int
+    traj_ref: Any
+    retries: int = 0
+
+
+@dataclass
+class RunStats:
+    episodes: int = 0
+    steps: int = 0
+    statuses: dict[str, int] = field(default_factory=dict)
+    crashes: int = 0
+    actor_retries: int = 0
+    committed: int = 0
+    examples: int = 0
+    csr: dict[str, list[float]] = field(default_factory=dict)
+    nodes: dict[str, int] = field(default_factory=dict)
+    skipped: int = 0
+    repaired: dict[str, int] = field(default_factory=dict)
+    wall_s: float = 0.0
+
+    def as_summary(self) -> dict[str, Any]:
+        judges = {}
+        for name, xs in self.csr.items():
+            xs = [x for x in xs if x is not None]
+            if xs:
+                judges[name] = {"csr": sum(xs) / len(xs), "sr": sum(1 for x in xs if x >= 1.0) / len(xs), "n": len(xs)}
+        return {"episodes": self.episodes, "steps": self.steps, "statuses": self.statuses, "crashes": self.crashes,
+                "actor_retries": self.actor_retries, "committed": self.committed, "examples": self.examples,
+                "judges": judges, "nodes": self.nodes, "skipped_resume": self.skipped, "repaired": self.repaired,
+                "wall_s": round(self.wall_s, 2), "steps_per_s": round(self.steps / self.wall_s, 2) if self.wall_s else 0}
+
+
+def _specs(tasks: list[Any], cfg: CollectConfig, done: set[tuple[str, int]], stats: RunStats) -> Iterator[EpisodeSpec]:
+    for task in tasks:
+        for k in range(cfg.episodes_per_task):
+            seed = cfg.seed + k
+            if (task.task_id, seed) in done:
+                stats.skipped += 1
+                continue
+            yield EpisodeSpec(task=task, seed=seed)
+
+
+def open_run(cfg: CollectConfig) -> tuple[RunStore, set[tuple[str, int]], dict[str, int]]:
+    from actors.errors import RunExists
+
+    store = RunStore(cfg.out)
+    if not cfg.resume:
+        if store.shards("trajectories"):
+            raise RunExists(f"{cfg.out} already holds trajectories; pass --resume to continue it or choose a new --out")
+        return store, set(), {}
+    repaired = repair(store)
+    return store, committed_keys(store), repaired
+
+
+class Driver:
+    def __init__(self, cfg: CollectConfig, res: Resources, store: RunStore, progress: Progress):
+        self.cfg, self.res, self.store, self.progress = cfg, res, store, progress
+        self.stats = RunStats()
+        self.episodes: dict[Any, _Episode] = {}  # summary ref -> episode
+        self.adds: dict[Any, str] = {}  # sink.add ref -> traj_id
+        self.flushes: list[Any] = []
+        self.load = [0] * len(res.pools)
+        self.buffered = 0
+        self.primary = self._primary_judge()
+
+    def _primary_judge(self) -> str | None:
+        for name in ("oracle", "rule", "llm", "vlm"):
+            if name in self.cfg.judges:
+                return name
+        return None
+
+    # ---------------------------------------------------------------- submit
+    def _submit(self, spec: EpisodeSpec, retries: int = 0, pool: int | None = None) -> None:
+        if pool is None:
+            pool = min(range(len(self.load)), key=self.load.__getitem__)
+        summary_ref, traj_ref = self.res.pools[pool].run.options(num_returns=2).remote(spec)
+        self.episodes[summary_ref] = _Episode(spec, pool, traj_ref, retries)
+        self.load[pool] += 1
+
+    def _room(self) -> bool:
+        w = self.cfg.windows
+        return (len(self.episodes) < self.cfg.concurrency and len(self.adds) < w.judge_window
+                and self.buffered < w.sink_window)
+
+    def _to_sink(self, traj_ref: Any, tid: str) -> None:
+        res = self.res
+        vrefs = [j.score.remote(traj_ref) for j in res.judges]
+        parts = list(vrefs)
+        if res.curator is not None:
+            parts.append(res.curator.curate.remote(traj_ref, *vrefs))
+        self.adds[res.sink.add.remote(traj_ref, res.curator is not None, *parts)] = tid
+
+    # ---------------------------------------------------------------- results
+    def _episode_done(self, ref: Any) -> None:
+        import ray
+        from ray.exceptions import RayActorError
+
+        ep = self.episodes.pop(ref)
+        self.load[ep.pool] -= 1
+        try:
+            summary = ray.get(ref)
+        except RayActorError as e:
+            if ep.retries < self.cfg.faults.actor_retries:
+                self.stats.actor_retries += 1
+                self._submit(ep.spec, ep.retries + 1)
+                return
+            summary = self._record_lost(ep, f"browser actor died {ep.retries + 1} times: {type(e).__name__}")
+            ep.traj_ref = summary.pop("_ref")
+        s = self.stats
+        s.episodes += 1
+        s.steps += summary["steps"]
+        s.crashes += summary["crashes"]
+        s.statuses[summary["status"]] = s.statuses.get(summary["status"], 0) + 1
+        if summary.get("node"):
+            s.nodes[summary["node"]] = s.nodes.get(summary["node"], 0) + 1
+        self._to_sink(ep.traj_ref, summary["traj_id"])
+
+    def _record_lost(self, ep: _Episode, error: str) -> dict[str, Any]:
+        """An episode no actor could finish still gets its record (status error)."""
+        import ray
+
+        from actors.episode import summarize
+
+        label = self.res.policy_label
+        traj = Trajectory(traj_id=traj_id(ep.spec.task.task_id, label, ep.spec.seed, ep.spec.attempt),
+                          task=ep.spec.task, policy=label, seed=ep.spec.seed, attempt=ep.spec.attempt,
+                          status="error", end_reason="actor_died", error=error)
+        out = summarize(traj, 0, 0.0)
+        out["_ref"] = ray.put(traj)
+        return out
+
+    def _add_done(self, ref: Any) -> None:
+        import ray
+
+        self.adds.pop(ref)
+        out = ray.get(ref)
+        self.buffered += 1 - len(out["committed"])
+        self.stats.committed += len(out["committed"])
+        self.stats.examples += out["examples"]
+        for name, csr in out["csr"].items():
+            self.stats.csr.setdefault(name, []).append(csr)
+
+    def _flush_done(self, ref: Any) -> None:
+        import ray
+
+        self.flushes.remove(ref)
+        n = len(ray.get(ref))
+        self.buffered -= n
+        self.stats.committed += n
+
+    # ---------------------------------------------------------------- loop
+    def _report(self) -> None:
+        s = self.stats
+        csr = None
+        if self.primary and s.csr.get(self.primary):
+            xs = [x for x in s.csr[self.primary] if x is not None]
+            csr = sum(xs) / len(xs) if xs else None
+        self.progress.update(done=s.episodes, inflight=len(self.episodes), steps=s.steps, csr=csr,
+                             errors=s.statuses.get("error", 0), committed=s.committed)
+
+    def run(self, specs: Iterator[EpisodeSpec]) -> RunStats:
+        import ray
+
+        t0, last_flush = time.monotonic(), time.monotonic()
+        pending = iter(specs)
+        exhausted = False
+        try:
+            while True:
+                while not exhausted and self._room():
+                    spec = next(pending, None)
+                    if spec is None:
+                        exhausted = True
+                        break
+                    self._submit(spec)
+                refs = [*self.episodes, *self.adds, *self.flushes]
+                if not refs:
+                    break
+                ready, _ = ray.wait(refs, num_returns=1, timeout=1.0)
+                for ref in ready:
+                    if ref in self.episodes:
+                        self._episode_done(ref)
+                    elif ref in self.adds:
+                        self._add_done(ref)
+                    else:
+                        self._flush_done(ref)
+                stalled = self.buffered >= self.cfg.windows.sink_window or (exhausted and not self.episodes
+                                                                             and not self.adds)
+                if self.buffered > 0 and not self.flushes and (
+                        stalled or time.monotonic() - last_flush >= self.cfg.windows.sink_flush_s):
+                    self.flushes.append(self.res.sink.flush.remote())
+                    last_flush = time.monotonic()
+                self._report()
+        finally:
+            self.stats.wall_s = time.monotonic() - t0
+        if self.buffered:
+            self._flush_done_sync()
+        self._report()
+        return self.stats
+
+    def _flush_done_sync(self) -> None:
+        import ray
+
+        n = len(ray.get(self.res.sink.flush.remote(), timeout=300))
+        self.buffered -= n
+        self.stats.committed += n
+
+
+def collect(cfg: CollectConfig, progress_stream: Any = None, *, sites_info: dict[str, Any] | None = None,
+            tasks: list[Any] | None = None) -> dict[str, Any]:
+    """Run one collect: returns the `collect` section it wrote to RUN/summary.json.
+
+    `sites_info` and `tasks` let a caller (the demo, tests) hand over sites it
+    runs and tasks it built instead of cfg.sites / cfg.tasks."""
+    from actors.runtime import init_ray
+
+    store, done, repaired = open_run(cfg)
+    init_ray(cfg.address)
+    res = bring_up(cfg, sites_info=sites_info, tasks=tasks)
+    try:
+        stats = RunStats()
+        specs_list = list(_specs(res.tasks, cfg, done, stats))
+        with Progress(total=len(specs_list), mode=cfg.progress, stream=progress_stream) as progress:
+            driver = Driver(cfg, res, store, progress)
+            driver.stats.skipped, driver.stats.repaired = stats.skipped, repaired
+            out = driver.run(iter(specs_list)).as_summary()
+    finally:
+        res.shutdown()
+    out.update(tasks=len(res.tasks), policy=res.policy_label, out=cfg.out)
+    prev = store.summary().get("collect", {})
+    out["total_committed"] = committed_count(store)
+    out["invocations"] = int(prev.get("invocations", 0)) + 1
+    store.update_summary("collect", out)
+    return out
+
+
+def committed_count(store: RunStore) -> int:
+    import pyarrow.parquet as pq
+
+    return sum(pq.read_metadata(p, filesystem=store.fs).num_rows for p in store.shards("trajectories"))

@@ -1,0 +1,170 @@
+"""Bringing up what one collect needs: sites, tasks, LLM servers, browser pools, judges, sink.
+
+Why apart from the loop: the driver loop (actors.pipeline) only moves
+references; this module decides what runs where, and tears it all down in
+reverse order, so a failed start leaves no process behind.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+from urllib.parse import urlparse
+
+from actors.specs import PolicySpec, PoolSpec
+from rollwright.config import CollectConfig, settings
+
+OFFLINE_SPECS = ("bookingarena-local", "generated")
+
+
+@dataclass
+class Resources:
+    tasks: list[Any]
+    pools: list[Any]
+    judges: list[Any]
+    curator: Any
+    sink: Any
+    policy_label: str
+    sites: Any = None
+    sites_info: dict[str, Any] = field(default_factory=dict)
+    servers: list[Any] = field(default_factory=list)
+
+    def shutdown(self) -> None:
+        import ray
+
+        for pool in self.pools:
+            try:
+                ray.get(pool.shutdown.remote(), timeout=30)
+            except Exception:  # a dead pool has nothing to close
+                pass
+        for s in self.servers:
+            try:
+                ray.get(s.stop.remote(), timeout=60)
+            except Exception:
+                pass
+        if self.sites is not None:
+            try:
+                ray.get(self.sites.stop.remote(), timeout=30)
+            except Exception:
+                pass
+        for a in [*self.pools, *self.judges, self.curator, self.sink, *self.servers, self.sites]:
+            if a is not None:
+                ray.kill(a, no_restart=True)
+
+
+def _offline(spec: str) -> bool:
+    return spec.split(":", 1)[0] in OFFLINE_SPECS
+
+
+def _sites_from_address(address: str) -> dict[str, Any]:
+    """`--sites http://127.0.0.1:PORT[,oracle=URL]`: sites someone else is running."""
+    from sites.server import SitesServer
+
+    main, _, oracle = address.partition(",oracle=")
+    port = urlparse(main).port or 80
+    probe = SitesServer(port=port)
+    return {"port": port, "host_map": dict(probe.host_map()), "hosts": list(probe.hosts()),
+            "oracle_url": oracle or None}
+
+
+def load_tasks_for(cfg: CollectConfig, port: int | None) -> list[Any]:
+    from tasks.sets import load_tasks
+
+    kw: dict[str, Any] = {}
+    if port:
+        kw["port"] = port
+    if cfg.today:
+        import datetime as dt
+
+        kw["today"] = dt.date.fromisoformat(cfg.today)
+    tasks = load_tasks(cfg.tasks, **kw)
+    return tasks[: cfg.limit] if cfg.limit else tasks
+
+
+def policy_spec(cfg: CollectConfig, urls: list[str], model: str | None = None) -> PolicySpec:
+    opts: dict[str, Any] = {}
+    return PolicySpec(kind=cfg.policy, urls=urls, model=cfg.model or model, base_model=cfg.student_base,
+                      adapter=cfg.student_adapter, options=opts)
+
+
+def _servers(cfg: CollectConfig) -> tuple[list[str], list[Any], str | None]:
+    """URLs for llm/student policies: given ones, or LLMServer actors started from a spec."""
+    if cfg.policy not in ("llm", "student"):
+        return [], [], None
+    from actors.llm_server import start_servers
+
+    spec = cfg.teacher
+    if cfg.policy == "student" and not spec:
+        spec = f"hf:{cfg.student_base}" if cfg.student_base else None
+    return start_servers(spec, adapter=cfg.student_adapter if cfg.policy == "student" else None)
+
+
+def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
+             tasks: list[Any] | None = None) -> Resources:
+    """Everything one collect needs, started and ready. `sites_info` (port, host_map, hosts,
+    oracle_url) names sites already running; `tasks` replaces loading cfg.tasks."""
+    import ray
+
+    from actors.browser_pool import make_pool
+    from actors.judging import make_curator, make_judge_actor
+    from actors.policy_factory import policy_label
+    from actors.runtime import pool_strategy
+    from actors.sink import make_sink
+    from actors.sites_host import start_sites
+
+    started: list[Any] = []
+    try:
+        sites, info = None, dict(sites_info or {})
+        if sites_info is not None:
+            pass
+        elif cfg.sites:
+            info = _sites_from_address(cfg.sites)
+        elif _offline(cfg.tasks) or not cfg.tasks.endswith((".json", ".jsonl", ".yaml", ".yml")):
+            sites, info = start_sites(cfg.sites_seed, cfg.today, cfg.bot_rate, cfg.slow_rate)
+            started.append(sites)
+        if tasks is None:
+            tasks = load_tasks_for(cfg, info.get("port"))
+        elif cfg.limit:
+            tasks = tasks[: cfg.limit]
+        urls, servers, model = _servers(cfg)
+        started += servers
+        pspec = policy_spec(cfg, urls, model)
+        f = cfg.faults
+        pool_spec = PoolSpec(policy=pspec, host_map=info.get("host_map", {}), hosts=info.get("hosts", []),
+                             oracle_url=info.get("oracle_url"), max_steps=cfg.max_steps, screenshots=cfg.screenshots,
+                             step_timeout_s=f.step_timeout_s, episode_timeout_s=f.episode_timeout_s,
+                             max_attempts=f.max_attempts, blocked_after=f.blocked_after,
+                             chromium=settings()["chromium"])
+        n = cfg.n_pools()
+        per_pool = -(-cfg.concurrency // n)
+        pools = [make_pool(pool_spec, per_pool=per_pool, max_restarts=f.actor_restarts, strategy=pool_strategy(n))
+                 for _ in range(n)]
+        started += pools
+        ray.get([p.ready.remote() for p in pools], timeout=180)
+        judges = [make_judge_actor(name, _judge_cfg(name, cfg)) for name in cfg.judges]
+        started += judges
+        curator = make_curator(cfg.agree or cfg.judges, cfg.dataset) if cfg.curate and cfg.judges else None
+        if curator is not None:
+            started.append(curator)
+        w = cfg.windows
+        sink = make_sink(cfg.out, w.sink_batch_rows, w.sink_batch_mb, w.sink_flush_s)
+        return Resources(tasks=tasks, pools=pools, judges=judges, curator=curator, sink=sink,
+                         policy_label=policy_label(pspec), sites=sites, sites_info=info, servers=servers)
+    except BaseException:
+        for a in started:
+            try:
+                ray.kill(a, no_restart=True)
+            except Exception:
+                pass
+        raise
+
+
+def _judge_cfg(name: str, cfg: CollectConfig) -> dict[str, Any]:
+    if name in ("llm", "vlm"):
+        spec = cfg.judge_llm
+        if not spec:
+            from actors.errors import PipelineError
+
+            raise PipelineError(f"judge {name} needs --judge-llm URL")
+        return {"urls": [u for u in spec.split(",") if u], "model": cfg.model}
+    return {}

@@ -1,0 +1,48 @@
+"""Bringing up (or joining) Ray quietly.
+
+Why a module: Ray prints progress bars, dedup notices and worker logs by
+default; a collect run shows our own progress instead. `ROLLWRIGHT_RAY_VERBOSE=1`
+brings Ray's output back for debugging.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from typing import Any
+
+from rollwright.config import settings
+
+
+def quiet_env() -> None:
+    """Environment Ray reads at start-up; set before `import ray` takes effect for workers too."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    os.environ.setdefault("RAY_DEDUP_LOGS", "0")
+    os.environ.setdefault("RAY_DATA_DISABLE_PROGRESS_BARS", "1")
+    os.environ.setdefault("RAY_TQDM", "0")
+    os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
+
+
+def init_ray(address: str | None = None, *, num_cpus: int | None = None,
+             object_store_mb: int = 400) -> Any:
+    """Join `address` (ray://, host:port, auto) or start a local Ray sized for this machine."""
+    quiet_env()
+    import ray
+
+    if ray.is_initialized():
+        return ray
+    quiet = settings()["quiet"]
+    kw: dict[str, Any] = dict(log_to_driver=not quiet, logging_level=logging.WARNING if quiet else logging.INFO,
+                              configure_logging=True, ignore_reinit_error=True)
+    if address:
+        ray.init(address=address, **kw)
+    else:
+        tmp = settings()["ray_tmp"]
+        ray.init(num_cpus=num_cpus or max(2, os.cpu_count() or 2), include_dashboard=False,
+                 object_store_memory=object_store_mb * 2**20, **({"_temp_dir": tmp} if tmp else {}), **kw)
+    return ray
+
+
+def pool_strategy(n_pools: int) -> str | None:
+    """Spread browser pools over the nodes when there is more than one."""
+    return "SPREAD" if n_pools > 1 else None

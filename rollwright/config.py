@@ -1,0 +1,142 @@
+"""Run configuration: one pydantic model per stage, mirroring the YAML file.
+
+Why pydantic: a config comes from flags, from a YAML file, or from both (flags
+win), and a wrong value must fail before any actor starts, with a message that
+names the key (`collect.concurrency: must be >= 1`), not a traceback from deep
+in Ray. Environment variables are read here only (`settings()`), never at
+import time elsewhere.
+
+    cfg = load_config("run.yaml", overrides={"out": "runs/x"})   # -> CollectConfig
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+
+class ConfigError(ValueError):
+    """A config file or flag is wrong; the message names the key and says why."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=False)
+
+
+class FaultConfig(_Model):
+    step_timeout_s: float = Field(60.0, gt=0, description="deadline for one observe or act, and one policy call")
+    episode_timeout_s: float = Field(900.0, gt=0, description="deadline for a whole episode")
+    max_attempts: int = Field(3, ge=1, description="browser crashes retried (attempt + 1) before status 'error'")
+    actor_retries: int = Field(3, ge=0, description="times an episode is resubmitted after its actor died")
+    actor_restarts: int = Field(5, ge=0, description="max_restarts of a browser-pool actor")
+    blocked_after: int = Field(3, ge=1, description="consecutive bot-check observations that end an episode as blocked")
+
+
+class WindowConfig(_Model):
+    """Bounds of every stage, so memory stays flat however many tasks a run has."""
+
+    judge_window: int = Field(32, ge=1, description="trajectories waiting for judges and the curator")
+    sink_window: int = Field(64, ge=1, description="trajectories handed to the sink but not yet committed")
+    sink_batch_rows: int = Field(32, ge=1, description="trajectories per committed shard")
+    sink_batch_mb: float = Field(64.0, gt=0, description="flush the sink earlier when its rows exceed this")
+    sink_flush_s: float = Field(10.0, gt=0, description="flush at least this often")
+
+
+class CollectConfig(_Model):
+    tasks: str = Field(..., description="task set: bookingarena-local, generated:N:SEED, or a task file")
+    policy: str = Field("scripted", description="scripted | llm | student | module:factory")
+    teacher: str | None = Field(None, description="LLM spec: URL[,URL...], vllm:MODEL or hf:PATH (policy llm)")
+    model: str | None = Field(None, description="model name sent to the server (default: the server's first)")
+    student_base: str | None = Field(None, description="base model directory (policy student)")
+    student_adapter: str | None = Field(None, description="LoRA adapter directory (policy student)")
+    episodes_per_task: int = Field(1, ge=1, description="episodes per task, seeds 0..K-1")
+    seed: int = Field(0, ge=0, description="first seed")
+    max_steps: int = Field(30, ge=1, description="steps per episode")
+    screenshots: Literal["none", "final", "all"] = Field("none", description="screenshots kept on steps")
+    concurrency: int = Field(4, ge=1, description="episodes in flight, over all browser pools")
+    per_pool: int = Field(8, ge=1, description="episodes one Chromium runs at once")
+    pools: int | None = Field(None, ge=1, description="browser pools (default: ceil(concurrency / per_pool))")
+    address: str | None = Field(None, description="Ray address (default: a local Ray)")
+    sites: str | None = Field(None, description="address of running offline sites (default: start them)")
+    sites_seed: int = Field(0, description="inventory seed of the offline sites collect starts")
+    bot_rate: float = Field(0.0, ge=0, le=1, description="bot-check rate of the sites collect starts")
+    slow_rate: float = Field(0.0, ge=0, le=1, description="slow-response rate of the sites collect starts")
+    today: str | None = Field(None, description="ISO date the sites and tasks treat as today")
+    judges: list[str] = Field(default_factory=list, description="streaming judges: rule, oracle, llm, vlm")
+    judge_llm: str | None = Field(None, description="LLM spec for the llm/vlm judges")
+    curate: bool = Field(False, description="curate examples as trajectories are judged")
+    agree: list[str] = Field(default_factory=list, description="judges that must agree for an example")
+    dataset: Literal["partial", "success", "all"] = Field("partial", description="which examples to keep")
+    limit: int | None = Field(None, ge=1, description="only the first N tasks")
+    out: str = Field(..., description="run folder: a local path or a pyarrow URI (s3://, gs://)")
+    resume: bool = Field(False, description="skip episodes already committed in OUT")
+    progress: Literal["auto", "bar", "lines", "off"] = Field("auto", description="live bar on a terminal, lines otherwise")
+    faults: FaultConfig = Field(default_factory=FaultConfig)
+    windows: WindowConfig = Field(default_factory=WindowConfig)
+
+    @field_validator("judges", "agree", mode="before")
+    @classmethod
+    def _split(cls, v: Any) -> Any:
+        if isinstance(v, str):
+            return [x.strip() for x in v.split(",") if x.strip()]
+        return v
+
+    @field_validator("judges")
+    @classmethod
+    def _known_judges(cls, v: list[str]) -> list[str]:
+        bad = [j for j in v if j not in {"rule", "oracle", "llm", "vlm"}]
+        if bad:
+            raise ValueError(f"unknown judge {bad[0]!r} (rule, oracle, llm, vlm)")
+        return v
+
+    def n_pools(self) -> int:
+        return self.pools or max(1, -(-self.concurrency // self.per_pool))
+
+
+def _format(err: ValidationError, section: str) -> str:
+    e = err.errors()[0]
+    key = ".".join(str(p) for p in (section, *e["loc"]) if p != "")
+    msg = e["msg"].removeprefix("Value error, ")
+    if e["type"] == "extra_forbidden":
+        msg = "unknown key"
+    elif e["type"] == "missing":
+        msg = "required"
+    return f"{key}: {msg}"
+
+
+def load_config(path: str | os.PathLike | None = None, overrides: dict[str, Any] | None = None,
+                section: str = "collect") -> CollectConfig:
+    """Read YAML (top level, or under `collect:`), apply non-None overrides, validate."""
+    data: dict[str, Any] = {}
+    if path:
+        import yaml
+
+        p = Path(path)
+        if not p.is_file():
+            raise ConfigError(f"config file not found: {p}")
+        try:
+            raw = yaml.safe_load(p.read_text()) or {}
+        except yaml.YAMLError as e:
+            raise ConfigError(f"{p}: not valid YAML ({str(e).splitlines()[0]})") from None
+        if not isinstance(raw, dict):
+            raise ConfigError(f"{p}: expected a mapping at the top level")
+        data = dict(raw.get(section, raw))
+    for k, v in (overrides or {}).items():
+        if v is not None:
+            data[k] = v
+    try:
+        return CollectConfig.model_validate(data)
+    except ValidationError as e:
+        raise ConfigError(_format(e, section)) from None
+
+
+def settings() -> dict[str, str]:
+    """The environment variables rollwright reads, in one place."""
+    return {
+        "chromium": os.environ.get("ROLLWRIGHT_CHROMIUM", "/usr/bin/chromium"),
+        "ray_tmp": os.environ.get("ROLLWRIGHT_RAY_TMP", ""),
+        "quiet": os.environ.get("ROLLWRIGHT_RAY_VERBOSE", "") == "",
+    }
