@@ -18,6 +18,14 @@ STUDENT_SYSTEM = (
     "go_forward, new_tab, tab_focus [index], close_tab, stop [answer]."
 )
 ACTION_PHRASE = "In summary, the next action I will perform is"
+_HEADERS = ("TASK:", "PREVIOUS ACTIONS:", "URL:", "OPEN TABS:", "ACCESSIBILITY TREE:", "REPLY:", "===")
+
+
+def defuse_headers(tree: str) -> str:
+    """Indent page lines that start like one of our section headers, so a page cannot fake a section."""
+    if not any(h in tree.upper() for h in _HEADERS):
+        return tree
+    return "\n".join("  " + ln if ln.lstrip().upper().startswith(_HEADERS) else ln for ln in tree.splitlines())
 
 
 def student_user_text(task: str, previous_actions: list[str], url: str, tree: str,
@@ -27,7 +35,7 @@ def student_user_text(task: str, previous_actions: list[str], url: str, tree: st
         f"TASK: {task}\n\n"
         f"PREVIOUS ACTIONS:\n{history}\n\n"
         f"URL: {url}\n\n"
-        f"ACCESSIBILITY TREE:\n{fit_tree(tree, tree_budget_tokens, count)}"
+        f"ACCESSIBILITY TREE:\n{defuse_headers(fit_tree(tree, tree_budget_tokens, count))}"
     )
 
 

@@ -1,0 +1,110 @@
+"""What the teacher and the student share: ask an LLM for one step, parse the reply into a Decision.
+
+Subclasses only build messages (`messages(task, observation, history, tree_budget)`).
+Here: the tree budget from the model's context (counted with its tokenizer
+when given, characters otherwise), routing through a ServerPool with the
+episode's trajectory id as stickiness key, one retry with half the tree when
+the server still says the context is exceeded, and parse errors turned into
+data on the Decision.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from policies.base import Decision, current_episode
+from policies.budget import Counter, char_counter, tokenizer_counter
+from policies.client import ChatClient, ChatResult
+from policies.errors import ContextExceeded, ParseError
+from policies.parsing import parse_reply
+from policies.pool import ServerPool
+from rollwright.schema import Step, Task
+
+MIN_TREE_TOKENS = 256
+
+
+def make_counter(tokenizer: Any = None) -> Counter:
+    """A token counter from a tokenizer object, a tokenizer directory/name (loaded offline), or None (chars)."""
+    if tokenizer is None:
+        return char_counter()
+    if isinstance(tokenizer, str) or hasattr(tokenizer, "__fspath__"):
+        from transformers import AutoTokenizer  # heavy: only when a path is given
+
+        tokenizer = AutoTokenizer.from_pretrained(str(tokenizer))
+    return tokenizer_counter(tokenizer)
+
+
+class ChatPolicy:
+    """Base of LLMTeacher and StudentPolicy; not used directly."""
+
+    kind = "llm"
+
+    def __init__(self, llm: ChatClient | ServerPool, *, name: str | None = None, context_tokens: int = 8192,
+                 max_tokens: int = 512, temperature: float = 0.0, top_p: float = 1.0, seed: int | None = None,
+                 stop: list[str] | None = None, tokenizer: Any = None, tree_budget_tokens: int | None = None):
+        self.llm = llm
+        self.name = name or f"{self.kind}:{llm.model}"
+        self.context_tokens, self.max_tokens = context_tokens, max_tokens
+        self.sampling: dict[str, Any] = {"temperature": temperature, "top_p": top_p, "max_tokens": max_tokens}
+        if stop:
+            self.sampling["stop"] = stop
+        self.seed = seed
+        self.count = make_counter(tokenizer)
+        self.tree_budget_tokens = tree_budget_tokens
+
+    # ---- subclasses
+    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int) -> list[dict]:
+        raise NotImplementedError
+
+    # ---- shared
+    def tree_budget(self, task: Task, observation: Any, history: list[Step]) -> int:
+        """Tokens left for the tree: context minus the answer, the rest of the prompt and a margin."""
+        if self.tree_budget_tokens is not None:
+            return self.tree_budget_tokens
+        bare = self.messages(task, _without_tree(observation), history, 10**9)
+        rest = sum(self.count(m["content"]) + 8 for m in bare)
+        margin = 32 + self.context_tokens // 20
+        return max(MIN_TREE_TOKENS, self.context_tokens - self.max_tokens - rest - margin)
+
+    async def act(self, task: Task, observation: Any, history: list[Step]) -> Decision:
+        budget = self.tree_budget(task, observation, history)
+        try:
+            result = await self._ask(task, self.messages(task, observation, history, budget))
+        except ContextExceeded:
+            if budget <= MIN_TREE_TOKENS:
+                raise
+            result = await self._ask(task, self.messages(task, observation, history, max(MIN_TREE_TOKENS, budget // 2)))
+        tokens = result.prompt_tokens + result.completion_tokens
+        try:
+            parsed = parse_reply(result.text)
+        except ParseError as e:
+            return Decision(reasoning=result.text.strip(), action=None, parse_error=str(e), llm_tokens=tokens,
+                            latency_ms=result.latency_ms, raw=result.text)
+        return Decision(reasoning=parsed.reasoning, action=parsed.action_text, llm_tokens=tokens,
+                        latency_ms=result.latency_ms, raw=result.text)
+
+    async def _ask(self, task: Task, messages: list[dict]) -> ChatResult:
+        ctx = current_episode.get()
+        sampling = dict(self.sampling)
+        if self.seed is not None:
+            sampling["seed"] = self.seed
+        elif ctx is not None:
+            sampling["seed"] = ctx.seed * 1000 + ctx.t
+        if isinstance(self.llm, ServerPool):
+            return await self.llm.chat(ctx.traj_id if ctx else task.task_id, messages, **sampling)
+        return await self.llm.chat(messages, **sampling)
+
+
+class _Bare:
+    """An observation's fields with an empty tree, to measure the rest of the prompt."""
+
+    def __init__(self, obs: Any):
+        self._obs = obs
+        self.axtree = ""
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._obs, name)
+
+
+def _without_tree(observation: Any) -> Any:
+    return _Bare(observation)

@@ -1,0 +1,34 @@
+"""The few-shot LLM teacher (METHOD.md, trajectory generation), served by any OpenAI-compatible server.
+
+    teacher = LLMTeacher(ServerPool([ChatClient(url, model) for url in urls]), context_tokens=32768)
+    decision = await teacher.act(task, observation, history)
+
+It sees the task, URL, open tabs, every previous action (with the error it
+caused, if any), the reasoning of the last `max_reasonings` steps, and the
+tree cut to what is left of the context.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from policies.base import previous, tab_lines
+from policies.chat_policy import ChatPolicy
+from policies.teacher_prompt import teacher_messages
+from rollwright.schema import Step, Task
+
+
+class LLMTeacher(ChatPolicy):
+    kind = "llm"
+
+    def __init__(self, llm, *, max_reasonings: int = 3, **kwargs: Any):
+        super().__init__(llm, **kwargs)
+        self.max_reasonings = max_reasonings
+
+    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int) -> list[dict]:
+        actions, reasonings = previous(history)
+        errors = [s.action_error for s in history if s.action]
+        shown = [a + (f"  (failed: {' '.join(e.split())[:200]})" if e else "") for a, e in zip(actions, errors)]
+        return teacher_messages(task.intent, observation.url, tab_lines(observation), observation.axtree or "",
+                                shown, reasonings, tree_budget_tokens=tree_budget,
+                                max_reasonings=self.max_reasonings, count=self.count)

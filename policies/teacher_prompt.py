@@ -1,0 +1,100 @@
+"""The teacher's few-shot prompt (METHOD.md, trajectory generation) and the step view it renders.
+
+Each step the teacher sees: the task, the current URL, the open tabs, its own
+previous actions with the reasoning behind the last few, and the page's
+accessibility tree. The system message (rules, action list, three
+demonstrations) is the same for every step of every episode, so a vLLM
+prefix cache keeps it; the per-step text comes after it. The reply format is
+shared with the student (policies.parsing).
+
+Page text is untrusted (agents browse pages we don't control): a tree line
+or a tab title that imitates one of our section headers is indented, and tab
+titles are kept to one line, so a page cannot fake a new TASK section.
+"""
+
+from __future__ import annotations
+
+from policies.budget import Counter, char_counter, fit_tree
+from policies.demos import DEMOS, Demo
+from policies.student_prompt import ACTION_PHRASE, defuse_headers
+
+ACTIONS_HELP = """\
+click [id]                 click the element with that id
+type [id] [text]           clear the field, type the text, then press Enter
+type [id] [text] [0]       the same without pressing Enter (for autocomplete boxes and date fields)
+hover [id]                 move the pointer over the element
+goto [url]                 open a URL in the current tab
+go_back / go_forward       browser history
+new_tab                    open an empty tab and switch to it
+tab_focus [index]          switch to the tab at that index (0 is the first)
+close_tab                  close the current tab
+stop [answer]              end the task; the answer may be empty when the page itself is the result"""
+
+SYSTEM_RULES = f"""\
+You are an agent that completes booking tasks in a web browser, one action at a time.
+
+Each turn you get the task, the current URL, the open tabs, what you did so far and the page's \
+accessibility tree. The tree has one element per line: [id] [role] [name] [properties]. Only ids \
+that appear in the current tree can be acted on. The whole page is listed, so there is no scrolling.
+
+Actions:
+{ACTIONS_HELP}
+
+How to work:
+- Read the task's requirements (place, dates, guests, filters, which listing) and check which ones the \
+page or the URL already shows.
+- Pick suggestions from autocomplete lists instead of relying on typed text; set dates and guest counts \
+exactly as asked.
+- Never enter personal details, sign in or pay. Reaching the right listing or booking page is the goal.
+- If an action did nothing or failed, try a different element instead of repeating it.
+- Stop when the page shows every requirement, or when the task cannot be done on this site.
+
+Reply with a few sentences of reasoning about the page and what is still missing, then the phrase \
+"{ACTION_PHRASE}:" and exactly one action in triple backticks, for example:
+{ACTION_PHRASE}:
+```click [12]```"""
+
+
+def _one_line(text: str, limit: int = 600) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def render_step(task: str, url: str, tabs: list[str], tree: str, previous_actions: list[str],
+                previous_reasonings: list[str], *, max_reasonings: int = 3) -> str:
+    """The per-step text. Every action is listed; only the last `max_reasonings` keep their reasoning."""
+    n = len(previous_actions)
+    keep_from = n - max(0, max_reasonings)
+    lines = []
+    for i, action in enumerate(previous_actions):
+        why = previous_reasonings[i].strip() if i < len(previous_reasonings) and i >= keep_from else ""
+        lines.append(f"{i + 1}. {action}" + (f"\n   reasoning: {_one_line(why)}" if why else ""))
+    history = "\n".join(lines) or "None yet"
+    tab_text = "\n".join(f"{i}. {_one_line(t, 200)}" for i, t in enumerate(tabs)) or "0. (current tab)"
+    return (f"TASK: {task}\n\nPREVIOUS ACTIONS:\n{history}\n\nURL: {url}\n\nOPEN TABS:\n{tab_text}\n\n"
+            f"ACCESSIBILITY TREE:\n{defuse_headers(tree)}")
+
+
+
+def reply_text(reasoning: str, action: str) -> str:
+    return f"{reasoning.strip()}\n{ACTION_PHRASE}:\n```{action}```"
+
+
+def _demo_block(i: int, d: Demo) -> str:
+    step = render_step(d.task, d.url, d.tabs, d.tree, [a for _, a in d.previous], [r for r, _ in d.previous])
+    return f"=== EXAMPLE {i} ===\n{step}\n\nREPLY:\n{reply_text(d.reasoning, d.action)}"
+
+
+SYSTEM = SYSTEM_RULES + "\n\nThree examples of one step each:\n\n" + "\n\n".join(
+    _demo_block(i + 1, d) for i, d in enumerate(DEMOS)) + "\n\n=== END OF EXAMPLES ==="
+
+
+def teacher_messages(task: str, url: str, tabs: list[str], tree: str, previous_actions: list[str],
+                     previous_reasonings: list[str], *, tree_budget_tokens: int | None = None,
+                     max_reasonings: int = 3, count: Counter | None = None) -> list[dict[str, str]]:
+    """System (rules + demonstrations) and one user message for this step; the tree cut to its budget."""
+    if tree_budget_tokens is not None:
+        tree = fit_tree(tree, tree_budget_tokens, count or char_counter())
+    user = render_step(task, url, tabs, tree, previous_actions, previous_reasonings, max_reasonings=max_reasonings)
+    return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": user}]
+
