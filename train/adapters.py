@@ -1,0 +1,68 @@
+"""What the job writes, and how to load, merge and serve it.
+
+An adapter folder (OUT) holds adapter_config.json and adapter_model.safetensors
+(PEFT's own format), which both `PeftModel.from_pretrained` and vLLM read:
+
+    vllm serve BASE --enable-lora --lora-modules student=OUT --max-lora-rank R
+    # then request model="student"
+
+`transformers serve` serves whole models only, so for it merge first:
+`merge_adapter(BASE, OUT, OUT/merged)` (or `rollwright train ... --merge`)
+writes a plain model directory (weights with the adapter folded in, config,
+tokenizer, generation config) with no LoRA modules left.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+from train.errors import AdapterError
+
+ADAPTER_FILES = ("adapter_config.json", "adapter_model.safetensors")
+
+
+def is_adapter(path: str | Path) -> bool:
+    return all((Path(path) / f).exists() for f in ADAPTER_FILES)
+
+
+def adapter_rank(adapter: str | Path) -> int:
+    try:
+        return int(json.loads((Path(adapter) / "adapter_config.json").read_text())["r"])
+    except (OSError, ValueError, KeyError) as e:
+        raise AdapterError(f"not a readable adapter folder: {adapter}") from e
+
+
+def vllm_args(base: str, adapter: str, name: str = "student") -> list[str]:
+    """Arguments for `vllm serve` to serve `base` with the adapter under the model name `name`."""
+    return [base, "--enable-lora", "--lora-modules", f"{name}={adapter}",
+            "--max-lora-rank", str(max(8, adapter_rank(adapter)))]
+
+
+def load_student(base: str, adapter: str, dtype: Any = None) -> Any:
+    """Base + adapter as a PeftModel (eval mode), for in-process use and tests."""
+    from peft import PeftModel
+
+    from train.model import load_base
+
+    if not is_adapter(adapter):
+        raise AdapterError(f"{adapter} has no {' / '.join(ADAPTER_FILES)}: not a PEFT adapter folder")
+    model = PeftModel.from_pretrained(load_base(base, dtype), adapter)
+    return model.eval()
+
+
+def merge_adapter(base: str, adapter: str, out: str) -> Path:
+    """Fold the adapter into the base weights and save a plain model directory at `out`."""
+    from transformers import AutoTokenizer
+
+    model = load_student(base, adapter).merge_and_unload()
+    out_p = Path(out)
+    tmp = out_p.with_name(out_p.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    model.save_pretrained(tmp)
+    AutoTokenizer.from_pretrained(base).save_pretrained(tmp)
+    shutil.rmtree(out_p, ignore_errors=True)
+    tmp.rename(out_p)
+    return out_p

@@ -1,0 +1,198 @@
+"""The per-worker training function Ray Train runs: accumulate, step, report, checkpoint, resume.
+
+One optimizer step = `accum_steps` micro-batches on each of the workers =
+`global_batch` examples. The loss is the mean over every target token of the
+global batch: workers all-reduce their target-token count before the backward
+passes, each scales its summed loss by world / global_tokens (DDP averages
+gradients over workers), so 1 and N workers take the same step on the same
+examples.
+
+A checkpoint (rank 0 writes it; every rank calls `ray.train.report`) holds the
+trainable weights, optimizer, scheduler, the position (epoch, steps done in
+it) and the metrics so far. After a worker dies, Ray Train restarts the group
+and `ray.train.get_checkpoint()` gives the latest one: training continues from
+its step, skipping the micro-batches that epoch had already used. The last
+checkpoint also holds `adapter/` (save_pretrained), which the driver copies
+out. Each attempt appends a {"event": "start", "step": s} row to the metrics.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+STATE = "state.pt"
+
+
+def _unwrap(model: Any) -> Any:
+    return model.module if hasattr(model, "module") else model
+
+
+def _full_params(model: Any, strategy: str) -> Any:
+    """FSDP keeps shards: gather whole weights (a collective, so every rank enters) before saving."""
+    if strategy != "fsdp":
+        return contextlib.nullcontext()
+    from torch.distributed.fsdp import FullyShardedDataParallel as FSDP
+
+    return FSDP.summon_full_params(model, writeback=False)
+
+
+def _load_checkpoint(model: Any) -> dict[str, Any] | None:
+    import ray.train
+    import torch
+
+    from train.model import load_trainable_state
+
+    ckpt = ray.train.get_checkpoint()
+    if ckpt is None:
+        return None
+    with ckpt.as_directory() as d:
+        state = torch.load(Path(d) / STATE, map_location="cpu", weights_only=False)
+    load_trainable_state(model, state["model"])
+    return state
+
+
+def _save(model: Any, tok: Any, opt: Any, sched: Any, pos: dict[str, int], history: list[dict], cfg: Any,
+          final: bool) -> str:
+    import torch
+
+    from train.model import trainable_state
+
+    d = tempfile.mkdtemp(prefix="rollwright-ckpt-")
+    inner = _unwrap(model)
+    torch.save({"model": trainable_state(inner), "opt": opt.state_dict(), "sched": sched.state_dict(),
+                "history": history, **pos}, Path(d) / STATE)
+    with open(Path(d) / "metrics.jsonl", "w", encoding="utf-8") as f:
+        f.writelines(json.dumps(h) + "\n" for h in history)
+    if final:
+        inner.save_pretrained(Path(d) / "adapter")
+        if cfg.full_finetune:
+            tok.save_pretrained(Path(d) / "adapter")
+    return d
+
+
+def train_loop(config: dict[str, Any]) -> None:
+    import ray.train
+    import ray.train.torch
+    import torch
+    import torch.distributed as dist
+    from transformers import get_cosine_schedule_with_warmup
+
+    from train.config import TrainConfig
+    from train.data import collate, load_tokenizer
+    from train.model import build_model
+
+    cfg = TrainConfig.model_validate(config["cfg"])
+    total_steps = int(config["total_steps"])
+    ctx = ray.train.get_context()
+    rank, world = ctx.get_world_rank(), ctx.get_world_size()
+    torch.set_num_threads(cfg.cpus_per_worker)
+    device = ray.train.torch.get_device()
+    tok = load_tokenizer(cfg.base_model)
+    model = build_model(cfg)
+    state = _load_checkpoint(model)
+    kwargs = {"use_orig_params": True} if cfg.strategy == "fsdp" else None
+    model = ray.train.torch.prepare_model(model, parallel_strategy=cfg.strategy, parallel_strategy_kwargs=kwargs)
+    params = [p for p in model.parameters() if p.requires_grad]
+    opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = get_cosine_schedule_with_warmup(opt, int(cfg.warmup_ratio * total_steps), total_steps)
+    step, epoch0, skip_steps, history = 0, 0, 0, []
+    if state:
+        opt.load_state_dict(state["opt"])
+        sched.load_state_dict(state["sched"])
+        step, epoch0, skip_steps, history = state["step"], state["epoch"], state["step_in_epoch"], state["history"]
+    history.append({"event": "start", "step": step, "world": world})
+    autocast = (torch.autocast(device_type=device.type, dtype=torch.bfloat16) if cfg.use_bf16
+                else contextlib.nullcontext())
+    is_ddp = isinstance(model, torch.nn.parallel.DistributedDataParallel)
+    loss_fn = torch.nn.CrossEntropyLoss(ignore_index=-100, reduction="sum")
+    shard = ray.train.get_dataset_shard("train")
+    accum, pad_id = cfg.accum_steps, tok.pad_token_id
+    crash_now = (cfg.crash_at_step is not None and rank == 0
+                 and not (cfg.crash_marker and os.path.exists(cfg.crash_marker)))
+
+    def all_sum(x: torch.Tensor) -> torch.Tensor:
+        if world > 1:
+            dist.all_reduce(x, op=dist.ReduceOp.SUM)
+        return x
+
+    def do_step(group: list[dict[str, torch.Tensor]], epoch: int, dt_start: float) -> dict[str, Any]:
+        counts = torch.zeros(4, dtype=torch.float64)
+        for mb in group:
+            counts += torch.tensor([(mb["labels"][:, 1:] != -100).sum().item(), mb["attention_mask"].sum().item(),
+                                    mb["dropped"].item(), mb["rows"].item()], dtype=torch.float64)
+        counts = all_sum(counts.to(device)).cpu()
+        target_tokens = max(counts[0].item(), 1.0)
+        lr = sched.get_last_lr()[0]
+        model.train()
+        loss_sum = torch.zeros((), dtype=torch.float64, device=device)
+        for i, mb in enumerate(group):
+            sync = contextlib.nullcontext() if (not is_ddp or i == len(group) - 1) else model.no_sync()
+            ids, mask, labels = (mb[k].to(device) for k in ("input_ids", "attention_mask", "labels"))
+            with sync:
+                with autocast:
+                    logits = model(input_ids=ids, attention_mask=mask).logits
+                part = loss_fn(logits[:, :-1].float().reshape(-1, logits.size(-1)), labels[:, 1:].reshape(-1))
+                (part * world / target_tokens).backward()
+            loss_sum += part.detach().double()
+        if cfg.max_grad_norm:
+            torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+        opt.step()
+        sched.step()
+        opt.zero_grad(set_to_none=True)
+        loss = all_sum(loss_sum).item() / target_tokens
+        dt = time.perf_counter() - dt_start
+        return {"step": step + 1, "epoch": epoch, "loss": loss, "lr": lr, "tokens": int(counts[1]),
+                "target_tokens": int(counts[0]), "examples": int(counts[3]), "dropped": int(counts[2]),
+                "step_s": dt, "tokens_per_s": counts[1].item() / max(dt, 1e-9)}
+
+    done = cfg.max_steps is not None and step >= cfg.max_steps
+    for epoch in range(epoch0, cfg.epochs):
+        if done:
+            break
+        skip_micro = skip_steps * accum if epoch == epoch0 else 0
+        in_epoch = skip_steps if epoch == epoch0 else 0
+        group: list[dict[str, torch.Tensor]] = []
+        batches = shard.iter_torch_batches(batch_size=cfg.micro_batch, collate_fn=collate(pad_id),
+                                           prefetch_batches=2, device="cpu")
+        t_last = time.perf_counter()
+        it = iter(batches)
+        while not done:
+            mb = next(it, None)
+            if mb is not None and skip_micro:
+                skip_micro -= 1
+                continue
+            if mb is not None:
+                group.append(mb)
+            if group and (len(group) == accum or mb is None):
+                row = do_step(group, epoch, t_last)
+                step, in_epoch, group = step + 1, in_epoch + 1, []
+                history.append(row)
+                done = cfg.max_steps is not None and step >= cfg.max_steps
+                last = done or (epoch == cfg.epochs - 1 and mb is None)
+                ckpt_dir = None
+                if not last and step % cfg.checkpoint_every == 0:
+                    with _full_params(model, cfg.strategy):
+                        if rank == 0:
+                            pos = {"step": step, "epoch": epoch, "step_in_epoch": in_epoch}
+                            ckpt_dir = _save(model, tok, opt, sched, pos, history, cfg, final=False)
+                ckpt = ray.train.Checkpoint.from_directory(ckpt_dir) if ckpt_dir else None
+                ray.train.report({k: v for k, v in row.items() if k != "event"}, checkpoint=ckpt)
+                if crash_now and step == cfg.crash_at_step:
+                    if cfg.crash_marker:
+                        Path(cfg.crash_marker).write_text(str(step))
+                    os._exit(1)  # fault injection (tests): the whole worker process dies here
+                t_last = time.perf_counter()
+            if mb is None:
+                break
+        skip_steps = 0
+    pos = {"step": step, "epoch": cfg.epochs, "step_in_epoch": 0}
+    with _full_params(model, cfg.strategy):
+        ckpt_dir = _save(model, tok, opt, sched, pos, history, cfg, final=True) if rank == 0 else None
+    ckpt = ray.train.Checkpoint.from_directory(ckpt_dir) if ckpt_dir else None
+    ray.train.report({"step": step, "final": 1}, checkpoint=ckpt)
