@@ -1,0 +1,117 @@
+"""Finding dates in page text and URLs, in the formats booking sites write them.
+
+Why a scanner rather than a parser: a judge looks for a date among many on a
+page ("Jan 8, 2027", "2027-01-08", "8 January", "01/08" in the site's
+locale), so the unit is a *mention* with its position (the caller reads the
+line around it for context: check-in or check-out, selected or not). A
+mention may lack its year; `same_day` then compares month and day only.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import re
+from dataclasses import dataclass
+from typing import Literal
+
+Locale = Literal["us", "eu"]
+
+MONTHS = {m: i + 1 for i, m in enumerate(
+    ["jan", "feb", "mar", "apr", "may", "jun", "jul", "aug", "sep", "oct", "nov", "dec"])}
+MONTH_NAMES = ["January", "February", "March", "April", "May", "June", "July", "August", "September",
+               "October", "November", "December"]
+_MON = r"(jan(?:uary)?|feb(?:ruary)?|mar(?:ch)?|apr(?:il)?|may|june?|july?|aug(?:ust)?|sep(?:t(?:ember)?)?|" \
+       r"oct(?:ober)?|nov(?:ember)?|dec(?:ember)?)\.?"
+_ORD = r"(?:st|nd|rd|th)?"
+_PATTERNS = [
+    ("iso", re.compile(r"(?<!\d)(\d{4})-(\d{1,2})-(\d{1,2})(?!\d)")),
+    ("mdy", re.compile(r"\b" + _MON + r"\s+(\d{1,2})" + _ORD + r"\b(?:,?\s+(\d{4})\b)?", re.I)),
+    ("dmy", re.compile(r"(?<![\d/])(\d{1,2})" + _ORD + r"\s+(?:of\s+)?" + _MON + r"(?:,?\s+(\d{4})\b)?", re.I)),
+    ("num", re.compile(r"(?<![\d./])(\d{1,2})/(\d{1,2})(?:/(\d{4}|\d{2}))?(?![\d/])")),
+    ("dot", re.compile(r"(?<![\d.])(\d{1,2})\.(\d{1,2})\.(\d{4})(?!\d)")),
+    ("compact", re.compile(r"(?<!\d)(20\d{2})(\d{2})(\d{2})(?!\d)")),
+]
+# Cheap pre-check: no digit next to a month name or separator means no date at all.
+_ANY = re.compile(r"\d[-/.]\d|\d{8}|" + _MON + r"\s+\d|\d\s+(?:of\s+)?" + _MON, re.I)
+
+
+@dataclass(frozen=True, slots=True)
+class DateMention:
+    start: int
+    end: int
+    month: int
+    day: int
+    year: int | None = None
+
+    def iso(self, default_year: int | None = None) -> str | None:
+        y = self.year or default_year
+        return f"{y:04d}-{self.month:02d}-{self.day:02d}" if y else None
+
+
+def _valid(y: int | None, m: int, d: int) -> bool:
+    if not (1 <= m <= 12 and 1 <= d <= 31):
+        return False
+    try:
+        dt.date(y or 2028, m, d)  # 2028 is a leap year: Feb 29 without a year stays possible
+    except ValueError:
+        return False
+    return True
+
+
+def find_dates(text: str, locale: Locale = "us") -> list[DateMention]:
+    """Every date mention in `text`, in order of position, overlapping matches removed."""
+    if not _ANY.search(text):
+        return []
+    found: list[DateMention] = []
+    taken: list[tuple[int, int]] = []
+    for fmt, rx in _PATTERNS:
+        for m in rx.finditer(text):
+            s, e = m.span()
+            if any(s < te and ts < e for ts, te in taken):
+                continue
+            g = m.groups()
+            if fmt in ("iso", "compact"):
+                y, mo, d = int(g[0]), int(g[1]), int(g[2])
+            elif fmt == "mdy":
+                y, mo, d = (int(g[2]) if g[2] else None), MONTHS[g[0][:3].lower()], int(g[1])
+            elif fmt == "dmy":
+                y, mo, d = (int(g[2]) if g[2] else None), MONTHS[g[1][:3].lower()], int(g[0])
+            else:
+                a, b = int(g[0]), int(g[1])
+                mo, d = (a, b) if (locale == "us" and fmt == "num") else (b, a)
+                y = int(g[2]) if g[2] else None
+                if y is not None and y < 100:
+                    y += 2000
+            if _valid(y, mo, d):
+                found.append(DateMention(s, e, mo, d, y))
+                taken.append((s, e))
+    found.sort(key=lambda x: x.start)
+    return found
+
+
+def parse_date(text: str, ref: dt.date | None = None, locale: Locale = "us") -> str | None:
+    """The first date in `text` as ISO; a missing year is the first one that puts the date on or after `ref`."""
+    if isinstance(text, dt.date):
+        return text.isoformat()
+    ms = find_dates(str(text), locale)
+    if not ms:
+        return None
+    m = ms[0]
+    if m.year:
+        return m.iso()
+    ref = ref or dt.date.today()
+    y = ref.year
+    while not _valid(y, m.month, m.day) or dt.date(y, m.month, m.day) < ref:
+        y += 1
+    return m.iso(y)
+
+
+def same_day(mention: DateMention, iso: str) -> bool:
+    y, mo, d = (int(x) for x in iso.split("-"))
+    return mention.month == mo and mention.day == d and (mention.year is None or mention.year == y)
+
+
+def spoken(iso: str, with_year: bool = True) -> str:
+    """'2027-02-08' -> 'February 8, 2027' (the tasks' own style), or 'February 8'."""
+    y, mo, d = (int(x) for x in iso.split("-"))
+    return f"{MONTH_NAMES[mo - 1]} {d}, {y}" if with_year else f"{MONTH_NAMES[mo - 1]} {d}"

@@ -1,0 +1,186 @@
+"""Hindsight relabelling: a task rewritten to ask only for what the trajectory achieved.
+
+Two relabellers with one interface, `await relabel(task, satisfied, stop_reasoning) -> (task_text, reasoning)`:
+- `TemplateRelabeller` (the offline default) writes the task from the
+  satisfied structured constraints in the style of the task sets ("On
+  Harborline Hotels, search for hotels in New Orleans on February 8"),
+  keeping the original's site phrase and what it calls the product.
+- `LLMRelabeller` asks an LLM to rewrite the task and the stop step's
+  reasoning; a reply it cannot read falls back to the template.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from judge.dates import spoken
+from judge.lenient_json import loads_lenient
+from rollwright.schema import Constraint, Task
+
+_NOUNS = [("vacation rental", "vacation rentals"), ("hotel room", "hotel rooms"), ("hotel", "hotels"),
+          ("cabin", "cabins"), ("villa", "villas"), ("apartment", "apartments"), ("condo", "condos"),
+          ("lodge", "lodges"), ("home", "homes"), ("house", "houses"), ("rental", "rentals"), ("flight", "flights"),
+          ("bus ticket", "bus tickets"), ("bus", "buses"), ("coach", "coaches"), ("route", "routes"),
+          ("ticket", "tickets"), ("trip", "trips"), ("room", "rooms"), ("stay", "stays"), ("place to stay", "places to stay")]
+_AMENITY_PHRASE = {"pet_friendly": "pets allowed", "pool": "a pool", "wifi": "free Wi-Fi", "parking": "parking",
+                   "kitchen": "a kitchen", "hot_tub": "a hot tub", "ski_in_out": "ski-in/ski-out access",
+                   "free_cancellation": "free cancellation", "breakfast": "breakfast included"}
+
+
+def _noun(task: Task, names: set[str]) -> tuple[str, str]:
+    low = task.intent.lower()
+    found = [(m.start(), sing, plur) for sing, plur in _NOUNS for m in [re.search(rf"\b{sing}s?\b", low)] if m]
+    if found:
+        _, sing, plur = min(found)
+        return sing, plur
+    if names & {"origin", "destination"}:
+        return "trip", "trips"
+    return "place to stay", "places to stay"
+
+
+def _site_phrase(task: Task) -> str:
+    m = re.match(r"\s*(On|At|Using|Via)\s+([^,]+),\s*", task.intent)
+    if m:
+        return f"{m.group(1)} {m.group(2)}, "
+    title = task.site
+    try:
+        from sites.catalog import site_by_name
+
+        title = site_by_name(task.site).title
+    except Exception:  # noqa: BLE001 - a real-web site: its host name reads fine
+        pass
+    return f"On {title}, " if title else ""
+
+
+def _date(task: Task, iso: Any) -> str:
+    s = str(iso)
+    if not re.fullmatch(r"\d{4}-\d{2}-\d{2}", s):
+        return s
+    return spoken(s, with_year=s[:4] in task.intent)
+
+
+def _article(word: str) -> str:
+    return ("an " if word[:1].lower() in "aeiou" else "a ") + word
+
+
+def template_task(task: Task, satisfied: list[Constraint]) -> str:
+    """The task rewritten for `satisfied` alone, deterministically."""
+    val = {c.name: c.value for c in satisfied}
+    sing, plur = _noun(task, set(val))
+    picks = val.get("made_selection") is True
+    head = []
+    if "trip_type" in val:
+        head.append(str(val["trip_type"]).replace(" ", "-"))
+    if val.get("stops") in ("nonstop", "non-stop", "direct"):
+        head.append("nonstop")
+    for k in ("rental_type", "property_type"):
+        if k in val:
+            head.append(str(val[k]))
+    noun = " ".join([*head, sing if picks else plur])
+    parts = [f"find {_article(noun)}" if picks else f"search for {noun}"]
+    if "location" in val:
+        parts.append(f"in {val['location']}")
+    if "origin" in val:
+        parts.append(f"from {val['origin']}")
+    if "destination" in val:
+        parts.append(f"to {val['destination']}")
+    s, e = val.get("start_date"), val.get("end_date")
+    if s and e:
+        parts.append(f"from {_date(task, s)} to {_date(task, e)}")
+    elif s:
+        parts.append(f"on {_date(task, s)}")
+    elif e:
+        parts.append(f"checking out on {_date(task, e)}")
+    if "departure_date" in val:
+        parts.append(f"departing on {_date(task, val['departure_date'])}")
+    if "return_date" in val:
+        parts.append(f"returning on {_date(task, val['return_date'])}")
+    if "date" in val:
+        parts.append(f"on {_date(task, val['date'])}")
+    counts = []
+    for k, word in (("guests", "guest"), ("adults", "adult"), ("passengers", "passenger")):
+        if k in val:
+            n = val[k]
+            counts.append(f"for {n} {word}{'' if n == 1 else 's'}")
+    parts += counts[:1]
+    extras = []
+    for k, word in (("children", "child"), ("rooms", "room"), ("bedrooms", "bedroom")):
+        if k in val:
+            n = val[k]
+            extras.append(f"{n} {'children' if k == 'children' and n != 1 else word + ('' if n == 1 else 's')}")
+    extras += [_AMENITY_PHRASE.get(c.name, c.name.replace("_", " ")) for c in satisfied
+               if c.kind == "amenity" and c.value is True]
+    if extras:
+        parts.append("with " + (", ".join(extras[:-1]) + " and " + extras[-1] if len(extras) > 1 else extras[0]))
+    if "cabin_class" in val:
+        parts.append(f"in {val['cabin_class']} class")
+    if "airline" in val:
+        parts.append(f"on {val['airline']}")
+    if "operator" in val:
+        parts.append(f"with {val['operator']}")
+    if "mode" in val:
+        parts.append(f"by {val['mode']}")
+    if "max_price" in val:
+        per = " per night" if sing in ("hotel", "hotel room", "room", "stay", "place to stay") or "location" in val else ""
+        parts.append(f"for at most ${val['max_price']}{per}")
+    if "min_rating" in val:
+        parts.append(f"rated {val['min_rating']} or higher")
+    if "star_rating" in val:
+        parts.append(f"with at least {val['star_rating']} stars")
+    for c in satisfied:
+        if c.kind == "text" and c.name not in val.keys() - {c.name}:
+            parts.append(f"({c.name.replace('_', ' ')}: {c.value})")
+    return _site_phrase(task) + " ".join(parts)
+
+
+def template_reasoning(new_task: str) -> str:
+    body = re.sub(r"^\s*(On|At|Using|Via)\s+[^,]+,\s*", "", new_task)
+    return (f"The page now shows what the task asks for: I was to {body}, and the current page reflects all of it. "
+            "Nothing is left to do, so I finish here.")
+
+
+class TemplateRelabeller:
+    name = "template"
+
+    async def relabel(self, task: Task, satisfied: list[Constraint], stop_reasoning: str) -> tuple[str, str]:
+        text = template_task(task, satisfied)
+        return text, template_reasoning(text)
+
+
+RELABEL_SYSTEM = (
+    "A web agent stopped before meeting every constraint of its task. Rewrite the task so that it asks only for "
+    "the constraints the agent did meet, keeping the site, the tone and the wording of the original wherever "
+    "possible and leaving out every dropped constraint. Then rewrite the agent's final reasoning so that it fits "
+    "the new task and explains why stopping is right. Answer with one JSON object: "
+    "{\"task\": \"...\", \"reasoning\": \"...\"}"
+)
+
+
+class LLMRelabeller:
+    name = "llm"
+
+    def __init__(self, client: Any, max_tokens: int = 512):
+        self.client, self.max_tokens = client, max_tokens
+        self.fallbacks = 0
+
+    async def relabel(self, task: Task, satisfied: list[Constraint], stop_reasoning: str) -> tuple[str, str]:
+        from policies.errors import PolicyError
+
+        kept = {c.name for c in satisfied}
+        dropped = [c for c in task.constraints if c.name not in kept]
+        user = (f"ORIGINAL TASK: {task.intent}\n"
+                f"MET (keep): {', '.join(f'{c.name}={c.value}' for c in satisfied)}\n"
+                f"NOT MET (drop): {', '.join(f'{c.name}={c.value}' for c in dropped) or 'none'}\n"
+                f"AGENT'S FINAL REASONING: {stop_reasoning}")
+        try:
+            res = await self.client.chat([{"role": "system", "content": RELABEL_SYSTEM},
+                                          {"role": "user", "content": user}], max_tokens=self.max_tokens)
+            data = loads_lenient(res.text)
+            text, why = str(data.get("task", "")).strip(), str(data.get("reasoning", "")).strip()
+            if text and why:
+                return text, why
+        except (PolicyError, ValueError, AttributeError):
+            pass
+        self.fallbacks += 1
+        return await TemplateRelabeller().relabel(task, satisfied, stop_reasoning)

@@ -1,0 +1,97 @@
+"""What the rule judge looks for, as tables: URL keys, field labels, filter names, page cues.
+
+Kept apart from the checks so that a new site's spelling is one line here.
+URL keys are folded (lower case, alphanumerics only); labels and names are
+folded text (`judge.places.fold`).
+"""
+
+from __future__ import annotations
+
+import re
+
+F = frozenset
+
+# URL keys per constraint name (search state in the query string)
+URL_KEYS: dict[str, frozenset[str]] = {
+    "location": F({"ss", "destination", "location", "query", "q", "place", "city", "where", "dest", "loc", "search",
+                   "cityname", "region", "area", "near", "destinationname", "stay", "l"}),
+    "origin": F({"from", "origin", "fromcity", "origincity", "orig", "departurecity", "departure", "leavingfrom",
+                 "flyfrom", "o", "src", "source", "originname", "fromname"}),
+    "destination": F({"to", "destination", "tocity", "destinationcity", "dest", "arrivalcity", "goingto", "flyto",
+                      "d", "dst", "destinationname", "toname"}),
+    "start_date": F({"checkin", "checkindate", "startdate", "start", "arrival", "arrivaldate", "datefrom", "fromdate",
+                     "in", "checkinday", "ci", "begin", "arrive", "d1"}),
+    "end_date": F({"checkout", "checkoutdate", "enddate", "end", "departure", "departuredate", "dateto", "todate",
+                   "out", "co", "depart", "d2"}),
+    "departure_date": F({"departure", "departuredate", "depart", "departdate", "date", "outbound", "outbounddate",
+                         "leave", "leavedate", "d1", "when", "traveldate", "journeydate"}),
+    "return_date": F({"return", "returndate", "inbound", "inbounddate", "back", "d2", "returning"}),
+    "date": F({"date", "day", "when", "traveldate"}),
+    "guests": F({"guests", "guest", "people", "persons", "travelers", "travellers", "pax", "occupancy", "groupsize",
+                 "numguests", "guestcount"}),
+    "adults": F({"adults", "adult", "groupadults", "numadults", "room1numadults", "nadults", "a"}),
+    "children": F({"children", "child", "kids", "groupchildren", "numchildren", "room1numchildren", "c"}),
+    "rooms": F({"rooms", "room", "norooms", "numrooms", "nrooms", "roomcount"}),
+    "bedrooms": F({"bedrooms", "minbedrooms", "bedroom", "beds", "br", "numbedrooms"}),
+    "passengers": F({"passengers", "totalpassengers", "pax", "travelers", "travellers", "numpassengers",
+                     "passengercount", "seats"}),
+    "max_price": F({"maxprice", "pricemax", "price", "budget", "max", "maxrate", "pricelimit", "priceto", "under"}),
+    "min_rating": F({"minrating", "reviewscore", "rating", "score", "minscore", "guestrating", "review"}),
+    "star_rating": F({"stars", "starrating", "class", "hotelclass", "star", "minstars"}),
+}
+COUNT_ALL_GUESTS = ("adults", "children")  # guests = adults + children when no guests field is shown
+
+# Field labels per constraint name (folded), read from the line that holds a value or a date
+LABELS: dict[str, tuple[str, ...]] = {
+    "location": ("destination", "location", "where", "going to", "city", "search", "place"),
+    "origin": ("from", "origin", "leaving", "departing from", "departure city", "departure airport", "flying from"),
+    "destination": ("to", "destination", "going to", "arriving", "arrival city", "flying to"),
+    "start_date": ("check in", "checkin", "arrival", "arrive", "start", "from", "move in"),
+    "end_date": ("check out", "checkout", "departure", "depart", "end", "until", "to"),
+    "departure_date": ("depart", "departure", "leave", "leaving", "outbound", "travel date", "date", "going"),
+    "return_date": ("return", "returning", "inbound", "coming back", "back"),
+    "date": ("date", "day", "when"),
+}
+# words that name each count in page text ("3 guests", "Adults 2")
+COUNT_NOUNS: dict[str, tuple[str, ...]] = {
+    "guests": ("guest", "guests", "people", "person", "persons", "traveler", "travelers", "traveller", "travellers"),
+    "adults": ("adult", "adults"),
+    "children": ("child", "children", "kids", "kid"),
+    "rooms": ("room", "rooms"),
+    "bedrooms": ("bedroom", "bedrooms", "br", "bed", "beds"),
+    "passengers": ("passenger", "passengers", "traveler", "travelers", "traveller", "travellers", "adult", "adults",
+                   "seat", "seats"),
+}
+AMENITY_NAMES: dict[str, tuple[str, ...]] = {
+    "pet_friendly": ("pet friendly", "pets allowed", "pets", "pet", "allows pets", "pets welcome", "dog friendly"),
+    "pool": ("pool", "swimming pool", "pools"),
+    "wifi": ("wifi", "wi fi", "free wifi", "internet", "wireless internet"),
+    "parking": ("parking", "free parking", "parking available"),
+    "kitchen": ("kitchen", "full kitchen", "kitchenette"),
+    "hot_tub": ("hot tub", "jacuzzi", "hottub", "spa tub", "whirlpool"),
+    "ski_in_out": ("ski in out", "ski in ski out", "ski in", "ski access", "skiinout"),
+    "free_cancellation": ("free cancellation", "fully refundable", "refundable", "freecancellation"),
+    "breakfast": ("breakfast", "breakfast included", "free breakfast"),
+}
+# page cues (folded text) for the page kind
+REVIEW_CUES = ("review your booking", "guest details", "your details", "payment", "confirm and pay", "complete booking",
+               "complete your booking", "booking summary", "traveler details", "passenger details",
+               "review and book", "enter your details", "card number")
+LISTING_CUES = ("reserve", "book now", "select room", "choose room", "choose your room", "select this", "select fare",
+                "book this", "room types", "available rooms", "choose a room", "about this", "amenities",
+                "select seat", "continue to book", "request to book", "book room")
+RESULTS_CUES = ("sort by", "results", "properties found", "stays found", "flights found", "filters", "filter by",
+                "show more", "next page", "homes found", "hotels found", "journeys", "options found", "showing")
+BOTCHECK_CUES = ("verify you are human", "are you a robot", "security check", "captcha", "unusual traffic",
+                 "confirm you are human", "bot check")
+RESULTS_PATH = re.compile(r"(?:^|/)(?:search|searchresults|results|s|find|find-hotels|hotel-search|flights-search|"
+                          r"journeys|journey-planner|map|stays|homes|rentals|listings|routes)(?:/|\.html|$)", re.I)
+LISTING_PATH = re.compile(r"(?:^|/)(?:hotel|hotels|property|listing|listings|rooms|room|home|homes|villa|rental|"
+                          r"rentals|stay|stays|flight|flights|offer|trip|fare|journey|route|unit|cabin|lodge)/"
+                          r"[\w.-]*\d[\w.-]*(?:/|\.html|$)", re.I)
+REVIEW_PATH = re.compile(r"(?:^|/)(?:book|booking|checkout|reserve|reservation|review|payment|confirm|details)(?:/|$)",
+                         re.I)
+PRICE_RX = re.compile(r"(?:[$€£]|usd|eur|gbp)\s?(\d[\d,]*(?:\.\d+)?)|(\d[\d,]*(?:\.\d+)?)\s?(?:[$€£]|usd|eur)", re.I)
+RATING_RX = re.compile(r"(\d{1,2}(?:\.\d)?)\s?(?:/\s?10|out of 10)|(?:rated|rating|score)\s*:?\s*(\d{1,2}(?:\.\d)?)"
+                       r"|(\d(?:\.\d)?)\s?\+", re.I)
+STARS_RX = re.compile(r"(\d)(?:\s|-)?stars?|(★+)", re.I)

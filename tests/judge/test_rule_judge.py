@@ -1,0 +1,90 @@
+"""The rule judge on hand-written pages in the tree format webenv emits."""
+
+from judge.rule import RuleJudge, page_kind
+from judge.page import PageView
+from rollwright.schema import Constraint
+from tests.judge.helpers import step, task
+
+C = Constraint
+
+
+def _judge(cons, url, tree, site="harborline"):
+    v = RuleJudge().judge_sync(task(cons, site=site), step(0, "", url=url, tree=tree))
+    return {c.name: c.matching for c in v.constraints}, v
+
+
+RESULTS = """[1] [heading] [Hotels in New Orleans]
+[2] [textbox] [Where to?] [value: New Orleans, LA]
+[3] [textbox] [Check-in] [value: Feb 8, 2027]
+[4] [textbox] [Check-out] [value: Feb 10, 2027]
+[5] [button] [3 guests, 1 room] [expanded: false]
+[6] [checkbox] [Pool] [checked: true]
+[7] [checkbox] [Pet friendly] [checked: false]
+[8] [combobox] [Sort by] [value: Recommended]
+[9] [link] [Harbor Inn French Quarter]
+[10] [StaticText] [$189 per night]"""
+
+
+def test_results_page_from_widgets_when_url_is_opaque():
+    cons = [C(name="location", value="New Orleans", kind="location"), C(name="start_date", value="2027-02-08", kind="date"),
+            C(name="end_date", value="2027-02-10", kind="date"), C(name="guests", value=3, kind="count"),
+            C(name="pool", value=True, kind="amenity"), C(name="pet_friendly", value=True, kind="amenity"),
+            C(name="made_selection", value=True, kind="selection")]
+    got, v = _judge(cons, "http://trivista.test/s?q=Zm9vYmFy", RESULTS)
+    assert got == {"location": True, "start_date": True, "end_date": True, "guests": True, "pool": True,
+                   "pet_friendly": False, "made_selection": False}
+    assert v.csr == 5 / 7
+
+
+def test_url_state_beats_page_text_and_wrong_values_fail():
+    cons = [C(name="location", value="New Orleans", kind="location"), C(name="start_date", value="2027-02-08", kind="date"),
+            C(name="guests", value=3, kind="count")]
+    url = "http://staylane.test/searchresults.html?ss=Boston&checkin=2027-02-09&group_adults=2&group_children=1"
+    got, v = _judge(cons, url, RESULTS)
+    assert got == {"location": False, "start_date": False, "guests": True}  # 2 adults + 1 child = 3 guests
+    assert v.constraints[0].agent_state == "Boston" and v.constraints[1].agent_state == "2027-02-09"
+
+
+def test_locale_decides_slashed_dates():
+    cons = [C(name="start_date", value="2027-08-01", kind="date")]
+    url = "http://x.test/search?arrival=01/08/2027"
+    assert _judge(cons, url, "", site="trivista")[0]["start_date"] is True  # typed_eu site: day first
+    assert _judge(cons, url, "", site="keyhaven")[0]["start_date"] is False  # US site: January 8
+
+
+def test_home_page_form_values_are_not_a_search():
+    cons = [C(name="location", value="New Orleans", kind="location"), C(name="start_date", value="2027-02-08", kind="date")]
+    home = "[1] [heading] [Find your stay]\n[2] [textbox] [Where to?] [value: New Orleans]\n" \
+           "[3] [textbox] [Check-in] [value: Feb 8, 2027]\n[4] [button] [Search]"
+    got, _ = _judge(cons, "http://x.test/", home)
+    assert got == {"location": False, "start_date": False}
+
+
+def test_listing_page_and_words_for_numbers():
+    cons = [C(name="made_selection", value=True, kind="selection"), C(name="guests", value=3, kind="count"),
+            C(name="max_price", value=200, kind="price")]
+    tree = "[1] [heading] [Harbor Inn French Quarter]\n[2] [StaticText] [Your stay: three guests, Feb 8 - Feb 10]\n" \
+           "[3] [StaticText] [$189 per night]\n[4] [button] [Reserve]"
+    got, _ = _judge(cons, "http://x.test/hotel/harbor-inn-12", tree)
+    assert got == {"made_selection": True, "guests": True, "max_price": True}
+
+
+def test_chips_flights_path_and_categories():
+    cons = [C(name="origin", value="New York", kind="origin"), C(name="destination", value="Los Angeles", kind="destination"),
+            C(name="departure_date", value="2027-02-01", kind="date"), C(name="return_date", value="2027-02-05", kind="date"),
+            C(name="cabin_class", value="business", kind="category"), C(name="stops", value="nonstop", kind="category")]
+    tree = "[1] [heading] [Flights]\n[2] [button] [Nonstop ×]\n[3] [StaticText] [12 flights found]"
+    url = "http://skyscout.test/flights/NYC-LAX/2027-02-01/2027-02-05/business?fs=stops%3D0"
+    got, _ = _judge(cons, url, tree, site="skyscout")
+    assert got["origin"] and got["destination"] and got["departure_date"] and got["return_date"]
+    assert got["cabin_class"]
+    swapped = url.replace("NYC-LAX", "LAX-NYC")
+    got2, _ = _judge(cons, swapped, tree, site="skyscout")
+    assert not got2["origin"] and not got2["destination"]
+
+
+def test_page_kinds():
+    assert page_kind(PageView("http://x.test/", "[1] [heading] [Welcome]")) == "home"
+    assert page_kind(PageView("http://x.test/search?q=a", "[1] [combobox] [Sort by]")) == "results"
+    assert page_kind(PageView("http://x.test/hotel/inn-7", "[1] [button] [Reserve]")) == "listing"
+    assert page_kind(PageView("http://x.test/x", "[1] [heading] [Verify you are human]")) == "botcheck"
