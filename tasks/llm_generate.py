@@ -79,10 +79,9 @@ def accept(replies: dict[str, list[str]], site: RealSite, today: dt.date, wanted
     carts = sum(bool(_CART.search(t.intent)) for t in report.accepted)
     for d in DIFFICULTIES:
         for text in replies.get(d, []):
-            if wanted.get(d, 0) <= 0:
-                report.rejected.append((text, f"more {d} tasks than asked"))
-                continue
             reason = check_rules(text, today, require_date)
+            if reason is None and wanted.get(d, 0) <= 0:
+                reason = f"more {d} tasks than asked"
             if reason is None and _CART.search(text) and (carts + 1) * 2 > sum(wanted.values()) + len(report.accepted):
                 reason = "more than half of the tasks would be cart-like"
             if reason is None and not dedup.add(text):

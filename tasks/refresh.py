@@ -48,7 +48,7 @@ def choose_shift(dates: list[dt.date], today: dt.date, key: str) -> tuple[int, i
         if a and b and lo <= a and b <= hi and all(_shift_years(d, kk) for d in dates):
             return kk, 0
     base = -(-(lo - first).days // 7) * 7  # the first whole-week shift reaching the window
-    room = max(0, ((hi - lo).days - (last - first).days) // 7 - ((first + dt.timedelta(base)) - lo).days // 7)
+    room = max(0, ((hi - (first + dt.timedelta(base))).days - (last - first).days) // 7)
     h = int(hashlib.sha256(key.encode()).hexdigest()[:8], 16)
     return 0, base + 7 * (h % (room + 1))
 
