@@ -31,6 +31,7 @@ def make_counter(tokenizer: Any = None) -> Counter:
         from transformers import AutoTokenizer  # heavy: only when a path is given
 
         tokenizer = AutoTokenizer.from_pretrained(str(tokenizer))
+        tokenizer.model_max_length = 10**9  # we count long texts on purpose; no "sequence too long" warning
     return tokenizer_counter(tokenizer)
 
 
@@ -53,27 +54,40 @@ class ChatPolicy:
         self.tree_budget_tokens = tree_budget_tokens
 
     # ---- subclasses
-    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int) -> list[dict]:
+    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int,
+                 **variant: Any) -> list[dict]:
         raise NotImplementedError
 
+    def variants(self) -> list[dict[str, Any]]:
+        """Prompt variants from the fullest to the leanest, tried in order until the tree gets its minimum."""
+        return [{}]
+
     # ---- shared
-    def tree_budget(self, task: Task, observation: Any, history: list[Step]) -> int:
-        """Tokens left for the tree: context minus the answer, the rest of the prompt and a margin."""
+    def plan(self, task: Task, observation: Any, history: list[Step]) -> list[tuple[int, dict[str, Any]]]:
+        """(tree budget, variant) pairs to try: the first that leaves the tree MIN_TREE_TOKENS, then leaner ones.
+
+        The budget is the context minus the answer, the rest of the prompt and a margin."""
         if self.tree_budget_tokens is not None:
-            return self.tree_budget_tokens
-        bare = self.messages(task, _without_tree(observation), history, 10**9)
-        rest = sum(self.count(m["content"]) + 8 for m in bare)
-        margin = 32 + self.context_tokens // 20
-        return max(MIN_TREE_TOKENS, self.context_tokens - self.max_tokens - rest - margin)
+            return [(self.tree_budget_tokens, v) for v in self.variants()[:1]]
+        out = []
+        for variant in self.variants():
+            bare = self.messages(task, _without_tree(observation), history, 10**9, **variant)
+            rest = sum(self.count(m["content"]) + 8 for m in bare)
+            margin = 32 + self.context_tokens // 20
+            out.append((self.context_tokens - self.max_tokens - rest - margin, variant))
+        first = next((i for i, (b, _) in enumerate(out) if b >= MIN_TREE_TOKENS), len(out) - 1)
+        return [(max(MIN_TREE_TOKENS, b), v) for b, v in out[first:]]
 
     async def act(self, task: Task, observation: Any, history: list[Step]) -> Decision:
-        budget = self.tree_budget(task, observation, history)
+        plan = self.plan(task, observation, history)
+        budget, variant = plan[0]
         try:
-            result = await self._ask(task, self.messages(task, observation, history, budget))
-        except ContextExceeded:
-            if budget <= MIN_TREE_TOKENS:
+            result = await self._ask(task, self.messages(task, observation, history, budget, **variant))
+        except ContextExceeded:  # our count was off (characters, or another tokenizer): once more, leaner
+            if len(plan) == 1 and budget <= MIN_TREE_TOKENS:
                 raise
-            result = await self._ask(task, self.messages(task, observation, history, max(MIN_TREE_TOKENS, budget // 2)))
+            variant = plan[1][1] if len(plan) > 1 else variant
+            result = await self._ask(task, self.messages(task, observation, history, max(64, budget // 2), **variant))
         tokens = result.prompt_tokens + result.completion_tokens
         try:
             parsed = parse_reply(result.text)

@@ -61,12 +61,23 @@ _REASONS: list[tuple[type[PolicyError], str]] = [
 
 async def run_episode(session: EnvSession, policy: Policy, task: Task, *, max_steps: int = 30,
                       screenshots: Screenshots = "none", seed: int = 0, attempt: int = 0,
-                      oracle: Oracle | None = None, max_parse_errors: int = 3, max_repeats: int = 3) -> Trajectory:
+                      oracle: Oracle | None = None, oracle_key: Literal["traj_id", "session"] = "traj_id",
+                      max_parse_errors: int = 3, max_repeats: int = 3) -> Trajectory:
+    """Run one episode to its end and return its Trajectory (see the module docstring).
+
+    `oracle(key)` is asked for the page state after every observation; `key` is the trajectory id (what the
+    pipeline sends the offline sites as the session's X-Rollwright-Session header) or, with
+    oracle_key="session", the browser session's own `id`.
+    """
     traj = Trajectory(traj_id=traj_id(task.task_id, policy.name, seed, attempt), task=task, policy=policy.name,
                       seed=seed, attempt=attempt, status="max_steps", end_reason="max_steps")
     token = current_episode.set(EpisodeContext(traj.traj_id, seed, 0))
     try:
-        await _loop(session, policy, task, traj, max_steps, screenshots, oracle, max_parse_errors, max_repeats)
+        ask = None
+        if oracle is not None:
+            key = traj.traj_id if oracle_key == "traj_id" else getattr(session, "id", None)
+            ask = _oracle_caller(oracle, key)
+        await _loop(session, policy, task, traj, max_steps, screenshots, ask, max_parse_errors, max_repeats)
     finally:
         current_episode.reset(token)
     return traj
@@ -152,13 +163,17 @@ async def _act(session, action, step: Step, traj: Trajectory, shot: bool) -> Any
     return obs
 
 
-async def _record(session, obs: Any, t: int, oracle: Oracle | None, shot: bool) -> Step:
-    state = None
-    if oracle is not None:
+def _oracle_caller(oracle: Oracle, key: Any) -> Callable[[], Awaitable[PageState | None]]:
+    async def ask() -> PageState | None:
         try:
-            state = await oracle(getattr(session, "session_id", None) or getattr(session, "id", None))
+            return await oracle(key)
         except Exception:  # the oracle is bookkeeping: a failure leaves this step without a state
-            state = None
+            return None
+    return ask
+
+
+async def _record(session, obs: Any, t: int, oracle, shot: bool) -> Step:
+    state = await oracle() if oracle is not None else None
     return Step(t=t, url=obs.url or "", tabs=_tabs(obs), axtree=obs.axtree or "",
                 screenshot=getattr(obs, "screenshot", None) if shot else None, oracle=state)
 

@@ -24,7 +24,7 @@ class StudentPolicy(ChatPolicy):
     def __init__(self, llm, *, tree_budget_tokens: int | None = 3000, **kwargs: Any):
         super().__init__(llm, tree_budget_tokens=tree_budget_tokens, **kwargs)
 
-    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int) -> list[dict]:
+    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int, **_: Any) -> list[dict]:
         actions, _ = previous(history)
         return student_messages(task.intent, actions, observation.url, observation.axtree or "",
                                 tree_budget_tokens=tree_budget, count=self.count)

@@ -5,7 +5,9 @@
 
 It sees the task, URL, open tabs, every previous action (with the error it
 caused, if any), the reasoning of the last `max_reasonings` steps, and the
-tree cut to what is left of the context.
+tree cut to what is left of the context. A context too small for all of it
+(a small model, a long history) drops demonstrations, then old reasonings,
+before the tree goes below MIN_TREE_TOKENS.
 """
 
 from __future__ import annotations
@@ -25,10 +27,17 @@ class LLMTeacher(ChatPolicy):
         super().__init__(llm, **kwargs)
         self.max_reasonings = max_reasonings
 
-    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int) -> list[dict]:
+    def variants(self) -> list[dict[str, Any]]:
+        """All three demonstrations first; a context too small for them and a tree drops them one by one."""
+        full = [{"n_demos": n, "max_reasonings": self.max_reasonings} for n in (3, 2, 1, 0)]
+        return full + [{"n_demos": 0, "max_reasonings": 0}]
+
+    def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int, *, n_demos: int = 3,
+                 max_reasonings: int | None = None) -> list[dict]:
         actions, reasonings = previous(history)
         errors = [s.action_error for s in history if s.action]
         shown = [a + (f"  (failed: {' '.join(e.split())[:200]})" if e else "") for a, e in zip(actions, errors)]
         return teacher_messages(task.intent, observation.url, tab_lines(observation), observation.axtree or "",
-                                shown, reasonings, tree_budget_tokens=tree_budget,
-                                max_reasonings=self.max_reasonings, count=self.count)
+                                shown, reasonings, tree_budget_tokens=tree_budget, n_demos=n_demos,
+                                max_reasonings=self.max_reasonings if max_reasonings is None else max_reasonings,
+                                count=self.count)

@@ -85,16 +85,30 @@ def _demo_block(i: int, d: Demo) -> str:
     return f"=== EXAMPLE {i} ===\n{step}\n\nREPLY:\n{reply_text(d.reasoning, d.action)}"
 
 
-SYSTEM = SYSTEM_RULES + "\n\nThree examples of one step each:\n\n" + "\n\n".join(
-    _demo_block(i + 1, d) for i, d in enumerate(DEMOS)) + "\n\n=== END OF EXAMPLES ==="
+_SYSTEMS: dict[int, str] = {}
+
+
+def system_prompt(n_demos: int = 3) -> str:
+    """Rules plus the first `n_demos` demonstrations (fewer only when a small context forces it)."""
+    n = max(0, min(n_demos, len(DEMOS)))
+    if n not in _SYSTEMS:
+        if n == 0:
+            _SYSTEMS[n] = SYSTEM_RULES
+        else:
+            blocks = "\n\n".join(_demo_block(i + 1, d) for i, d in enumerate(DEMOS[:n]))
+            _SYSTEMS[n] = f"{SYSTEM_RULES}\n\nExamples of one step each:\n\n{blocks}\n\n=== END OF EXAMPLES ==="
+    return _SYSTEMS[n]
+
+
+SYSTEM = system_prompt(3)
 
 
 def teacher_messages(task: str, url: str, tabs: list[str], tree: str, previous_actions: list[str],
                      previous_reasonings: list[str], *, tree_budget_tokens: int | None = None,
-                     max_reasonings: int = 3, count: Counter | None = None) -> list[dict[str, str]]:
+                     max_reasonings: int = 3, count: Counter | None = None, n_demos: int = 3) -> list[dict[str, str]]:
     """System (rules + demonstrations) and one user message for this step; the tree cut to its budget."""
     if tree_budget_tokens is not None:
         tree = fit_tree(tree, tree_budget_tokens, count or char_counter())
     user = render_step(task, url, tabs, tree, previous_actions, previous_reasonings, max_reasonings=max_reasonings)
-    return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": user}]
+    return [{"role": "system", "content": system_prompt(n_demos)}, {"role": "user", "content": user}]
 
