@@ -106,6 +106,7 @@ class EpisodeRunner:
         self._gen = 0
         self._lock = asyncio.Lock()
         self.crashes = 0
+        self._oracle_client: Any = None
 
     async def start(self) -> None:
         from webenv import Browser
@@ -139,12 +140,15 @@ class EpisodeRunner:
 
         return UrlPolicy.offline(self.spec.hosts) if self.spec.hosts else UrlPolicy()
 
-    async def _oracle(self) -> Any:
+    def _oracle(self) -> Any:
+        """The oracle's `state(session_id)`, one client per runner (offline web only)."""
         if not self.spec.oracle_url:
             return None
-        from sites.oracle import OracleClient
+        if self._oracle_client is None:
+            from sites.oracle import OracleClient
 
-        return OracleClient(self.spec.oracle_url)
+            self._oracle_client = OracleClient(self.spec.oracle_url)
+        return self._oracle_client.state
 
     async def _attempt(self, ep: EpisodeSpec, attempt: int) -> Trajectory:
         from policies.episode import run_episode
@@ -159,7 +163,7 @@ class EpisodeRunner:
             traj = await asyncio.wait_for(
                 run_episode(guarded, self.policy, ep.task, max_steps=self.spec.max_steps,
                             screenshots=self.spec.screenshots, seed=ep.seed, attempt=attempt,
-                            oracle=await self._oracle()),
+                            oracle=self._oracle()),
                 self.spec.episode_timeout_s)
         except asyncio.TimeoutError:
             traj = self._failed(ep, attempt, "error", "episode_timeout",

@@ -14,7 +14,6 @@ from urllib.parse import urlparse
 from actors.specs import PolicySpec, PoolSpec
 from rollwright.config import CollectConfig, settings
 
-OFFLINE_SPECS = ("bookingarena-local", "generated")
 
 
 @dataclass
@@ -52,19 +51,35 @@ class Resources:
                 ray.kill(a, no_restart=True)
 
 
-def _offline(spec: str) -> bool:
-    return spec.split(":", 1)[0] in OFFLINE_SPECS
+def offline_hosts() -> list[str]:
+    from sites.catalog import SITES
+
+    return [s.host for s in SITES]
+
+
+def _on_offline_web(task: Any, hosts: set[str]) -> bool:
+    return (urlparse(task.start_url).hostname or "") in hosts
 
 
 def _sites_from_address(address: str) -> dict[str, Any]:
     """`--sites http://127.0.0.1:PORT[,oracle=URL]`: sites someone else is running."""
-    from sites.server import SitesServer
-
     main, _, oracle = address.partition(",oracle=")
-    port = urlparse(main).port or 80
-    probe = SitesServer(port=port)
-    return {"port": port, "host_map": dict(probe.host_map()), "hosts": list(probe.hosts()),
+    u = urlparse(main if "://" in main else f"http://{main}")
+    hosts = offline_hosts()
+    return {"port": u.port or 80, "host_map": {h: u.hostname or "127.0.0.1" for h in hosts}, "hosts": hosts,
             "oracle_url": oracle or None}
+
+
+def _with_port(tasks: list[Any], port: int) -> list[Any]:
+    """Tasks from a file name a port; the offline web collect started listens on another."""
+    hosts = set(offline_hosts())
+    out = []
+    for t in tasks:
+        u = urlparse(t.start_url)
+        if u.hostname in hosts and u.port != port:
+            t = t.model_copy(update={"start_url": u._replace(netloc=f"{u.hostname}:{port}").geturl()})
+        out.append(t)
+    return out
 
 
 def load_tasks_for(cfg: CollectConfig, port: int | None) -> list[Any]:
@@ -82,7 +97,7 @@ def load_tasks_for(cfg: CollectConfig, port: int | None) -> list[Any]:
 
 
 def policy_spec(cfg: CollectConfig, urls: list[str], model: str | None = None) -> PolicySpec:
-    opts: dict[str, Any] = {}
+    opts: dict[str, Any] = dict(cfg.policy_options)
     return PolicySpec(kind=cfg.policy, urls=urls, model=cfg.model or model, base_model=cfg.student_base,
                       adapter=cfg.student_adapter, options=opts)
 
@@ -115,17 +130,18 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
     started: list[Any] = []
     try:
         sites, info = None, dict(sites_info or {})
-        if sites_info is not None:
-            pass
-        elif cfg.sites:
-            info = _sites_from_address(cfg.sites)
-        elif _offline(cfg.tasks) or not cfg.tasks.endswith((".json", ".jsonl", ".yaml", ".yml")):
-            sites, info = start_sites(cfg.sites_seed, cfg.today, cfg.bot_rate, cfg.slow_rate)
-            started.append(sites)
         if tasks is None:
-            tasks = load_tasks_for(cfg, info.get("port"))
+            tasks = load_tasks_for(cfg, None)
         elif cfg.limit:
             tasks = tasks[: cfg.limit]
+        if sites_info is None:
+            if cfg.sites:
+                info = _sites_from_address(cfg.sites)
+            elif any(_on_offline_web(t, set(offline_hosts())) for t in tasks):
+                sites, info = start_sites(cfg.sites_seed, cfg.today, cfg.bot_rate, cfg.slow_rate)
+                started.append(sites)
+            if info:
+                tasks = _with_port(tasks, info["port"])
         urls, servers, model = _servers(cfg)
         started += servers
         pspec = policy_spec(cfg, urls, model)
@@ -166,5 +182,13 @@ def _judge_cfg(name: str, cfg: CollectConfig) -> dict[str, Any]:
             from actors.errors import PipelineError
 
             raise PipelineError(f"judge {name} needs --judge-llm URL")
-        return {"urls": [u for u in spec.split(",") if u], "model": cfg.model}
+        url = spec.split(";")[0].split(",")[0]
+        model = spec.split(";model=")[1] if ";model=" in spec else (cfg.model or _discover(url))
+        return {"llm_url": url, "llm_model": model}
     return {}
+
+
+def _discover(url: str) -> str:
+    from policies.server import discover_model
+
+    return discover_model(url)

@@ -48,6 +48,7 @@ class WindowConfig(_Model):
 class CollectConfig(_Model):
     tasks: str = Field(..., description="task set: bookingarena-local, generated:N:SEED, or a task file")
     policy: str = Field("scripted", description="scripted | llm | student | module:factory")
+    policy_options: dict[str, Any] = Field(default_factory=dict, description="keyword arguments for the policy")
     teacher: str | None = Field(None, description="LLM spec: URL[,URL...], vllm:MODEL or hf:PATH (policy llm)")
     model: str | None = Field(None, description="model name sent to the server (default: the server's first)")
     student_base: str | None = Field(None, description="base model directory (policy student)")
@@ -87,7 +88,7 @@ class CollectConfig(_Model):
     @field_validator("judges")
     @classmethod
     def _known_judges(cls, v: list[str]) -> list[str]:
-        bad = [j for j in v if j not in {"rule", "oracle", "llm", "vlm"}]
+        bad = [j for j in v if j.split("@")[0] not in {"rule", "oracle", "llm", "vlm"}]
         if bad:
             raise ValueError(f"unknown judge {bad[0]!r} (rule, oracle, llm, vlm)")
         return v

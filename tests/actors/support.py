@@ -103,6 +103,9 @@ class WalkPolicy:
             await asyncio.sleep(0.5)
         if self.die_at is not None and t == self.die_at and _once(self.marker):
             os._exit(1)
+        if "security check" in (observation.title or "").lower():
+            m = re.search(r"\[(\d+)\][^\n]*I am human", observation.axtree or "")
+            return Decision(f"click [{m.group(1)}]" if m else "stop [stuck]")
         if "done" in (observation.title or "").lower():
             return Decision("stop [done]")
         m = re.search(r"\[(\d+)\][^\n]*Next", observation.axtree or "")
