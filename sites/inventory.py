@@ -16,6 +16,7 @@ Build once, query anywhere:
     inv.search_flights(site, origin, dest, depart, return_date=None, passengers=1, cabin="economy",
                        filters={}, sort="price") -> list[Itinerary]
     inv.itinerary(key, depart, return_date=None, passengers=1, cabin="economy") -> Itinerary | None
+    inv.airline_names() -> list[str]; inv.airline_name("PX") -> "Polaris Air"
     inv.flight_pairs(site) -> list[tuple[str, str]]  (origin city, destination city) with flights on `site`
     inv.bus_cities() -> list[City]; inv.bus_pairs() -> list[tuple[str, str]]
     inv.search_buses(origin, dest, day, passengers=1, filters={}, sort="departure") -> list[BusTrip]
@@ -147,6 +148,10 @@ class Inventory:
 
     def airline_names(self) -> list[str]:
         return sorted(self._airlines.values())
+
+    def airline_name(self, code_or_name: str) -> str:
+        """The airline's name for its code ("PX" -> "Polaris Air"); a name passes through."""
+        return self._airlines.get(code_or_name.upper(), code_or_name)
 
     # ------------------------------------------------------------ stays
     def _listing_row(self, r: tuple, checkin: date | None = None, checkout: date | None = None,

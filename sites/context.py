@@ -1,0 +1,148 @@
+"""What every page handler shares: the site's spec, the inventory, templates, realism settings and the oracle.
+
+Why one object: a handler renders a template, records the page's true state
+for the oracle, and passes through the realism layer (faults on demand, slow
+responses, bot checks) in one place, so no page family can forget one.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import random
+import threading
+from dataclasses import dataclass, field
+from datetime import date
+from pathlib import Path
+from typing import Any, Awaitable, Callable
+from urllib.parse import quote
+
+from jinja2 import Environment, FileSystemLoader, select_autoescape
+from starlette.requests import Request
+from starlette.responses import HTMLResponse, RedirectResponse, Response
+
+from rollwright.schema import PageState
+from sites.catalog import SiteSpec
+from sites.inventory import Inventory
+from sites.models import AMENITY_LABELS, fmt_duration, fmt_minutes
+from sites.oracle import SESSION_HEADER, OracleStore
+
+HERE = Path(__file__).parent
+
+
+@dataclass
+class Realism:
+    """Rates of the things real sites do to visitors (all zero in tests unless a test asks)."""
+
+    bot_rate: float = 0.0  # chance a results page first sends the visitor to a bot check (x site.bot_weight)
+    slow_rate: float = 0.0  # chance a page is delayed by slow_s
+    slow_s: float = 2.0
+    hang_s: float = 600.0  # how long a "hang" fault holds a request
+    cookie_banner: bool = True
+    nags: bool = True  # sign-in modals on sites that have them
+    seed: int = 0
+
+
+class Faults:
+    """Faults on demand: the next `count` page requests of a site fail ("error": HTTP 500) or hang ("hang")."""
+
+    def __init__(self) -> None:
+        self._pending: dict[str, list[list[Any]]] = {}
+        self._lock = threading.Lock()
+
+    def inject(self, site: str, kind: str = "error", count: int = 1) -> None:
+        if kind not in ("error", "hang"):
+            raise ValueError(f"fault kind must be 'error' or 'hang', not {kind!r}")
+        with self._lock:
+            self._pending.setdefault(site, []).append([kind, int(count)])
+
+    def clear(self, site: str | None = None) -> None:
+        with self._lock:
+            if site is None:
+                self._pending.clear()
+            else:
+                self._pending.pop(site, None)
+
+    def take(self, site: str) -> str | None:
+        with self._lock:
+            q = self._pending.get(site)
+            if not q:
+                return None
+            kind = q[0][0]
+            q[0][1] -= 1
+            if q[0][1] <= 0:
+                q.pop(0)
+            return kind
+
+
+def make_env() -> Environment:
+    env = Environment(loader=FileSystemLoader(HERE / "templates"), autoescape=select_autoescape(["html", "j2"]),
+                      auto_reload=False, cache_size=400, trim_blocks=True, lstrip_blocks=True)
+    env.globals.update(amenity_label=AMENITY_LABELS, hm=fmt_minutes, dur=fmt_duration)
+    env.filters["money"] = lambda v: f"${v:,.0f}" if v is not None else ""
+    env.filters["longdate"] = lambda d: f"{d:%A}, {d:%B} {d.day}, {d.year}" if d else ""
+    env.filters["shortdate"] = lambda d: f"{d:%a}, {d:%b} {d.day}" if d else ""
+    return env
+
+
+@dataclass
+class SiteCtx:
+    spec: SiteSpec
+    inv: Inventory
+    env: Environment
+    store: OracleStore
+    faults: Faults
+    realism: Realism
+    rng: random.Random = field(default_factory=random.Random)
+
+    @property
+    def today(self) -> date:
+        return self.inv.today
+
+    def render(self, request: Request, template: str, kind: str, facts: dict[str, Any] | None = None,
+               listing: dict[str, Any] | None = None, status: int = 200, **ctx: Any) -> HTMLResponse:
+        facts = dict(facts or {})
+        facts.setdefault("made_selection", kind in ("listing", "review"))
+        sid = request.headers.get(SESSION_HEADER)
+        if sid:
+            path = request.url.path + (f"?{request.url.query}" if request.url.query else "")
+            self.store.put(sid, PageState(site=self.spec.name, kind=kind, url_path=path, facts=facts, listing=listing))
+        show_nag = (self.realism.nags and self.spec.signin_nag and kind == "results"
+                    and "nag_seen" not in request.cookies)
+        html = self.env.get_template(template).render(
+            site=self.spec, theme=self.spec.theme, today=self.today, kind=kind, request_path=request.url.path,
+            show_cookies=self.realism.cookie_banner and "consent" not in request.cookies, show_nag=show_nag, **ctx)
+        return HTMLResponse(html, status_code=status)
+
+    def error(self, request: Request, status: int, message: str = "") -> HTMLResponse:
+        title = {404: "Page not found", 500: "Something went wrong"}.get(status, "Error")
+        return self.render(request, "error.html", "error", status=status, title=title, status_code=status,
+                           message=message)
+
+
+Handler = Callable[[Request, SiteCtx], Awaitable[Response]]
+
+
+def page(kind: str) -> Callable[[Handler], Callable[[Request], Awaitable[Response]]]:
+    """Wrap a page handler with the realism layer: faults, slow responses, and bot checks on results pages."""
+
+    def deco(fn: Handler) -> Callable[[Request], Awaitable[Response]]:
+        async def endpoint(request: Request) -> Response:
+            ctx: SiteCtx = request.app.state.ctx
+            fault = ctx.faults.take(ctx.spec.name)
+            if fault == "error":
+                return ctx.error(request, 500, "Our servers had a problem. Please try again.")
+            if fault == "hang":
+                await asyncio.sleep(ctx.realism.hang_s)
+            r = ctx.realism
+            if r.slow_rate and ctx.rng.random() < r.slow_rate:
+                await asyncio.sleep(r.slow_s)
+            if (kind == "results" and r.bot_rate and "human_ok" not in request.cookies
+                    and ctx.rng.random() < r.bot_rate * ctx.spec.bot_weight):
+                target = request.url.path + (f"?{request.url.query}" if request.url.query else "")
+                return RedirectResponse(f"/security/check?out={quote(target, safe='')}", status_code=302)
+            return await fn(request, ctx)
+
+        endpoint.__name__ = fn.__name__
+        return endpoint
+
+    return deco

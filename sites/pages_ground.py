@@ -1,0 +1,223 @@
+"""Bus operator and route finder pages.
+
+Bus (megabus-like): city ids, not names, in the URL:
+/journey-planner/journeys?originId=..&destinationId=..&departureDate=ISO&totalPassengers=2
+then /journey-planner/journey/<trip>?... (listing) and /basket?journeyId=..&... (review).
+Route finder (rome2rio-like): /map/<Origin>/<Destination> lists modes with
+durations and price ranges; /s/<Origin>/<Destination>/<mode> details one
+(made_selection; no booking here, it links out).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+from urllib.parse import quote, urlencode
+
+from starlette.requests import Request
+from starlette.responses import RedirectResponse, Response
+from starlette.routing import Route
+
+from sites.context import SiteCtx, page
+from sites.forms import FMT_HINT, read_bus, read_city
+from sites.models import MODES, BusTrip
+from sites.pages_flights import WINDOWS
+from sites.urlstate import BUS_SORTS, BadState, BusState, parse_date, to_int
+
+
+def bus_url(st: BusState) -> str:
+    p = [("originId", st.origin_id), ("destinationId", st.dest_id), ("departureDate", st.day.isoformat()),
+         ("totalPassengers", st.passengers)]
+    p += [("operator", o) for o in sorted(st.operators)]
+    if st.window:
+        p.append(("time", st.window))
+    if st.max_price:
+        p.append(("maxFare", st.max_price))
+    if st.sort != "departure":
+        p.append(("sort", st.sort))
+    return "/journey-planner/journeys?" + urlencode(p)
+
+
+def _base(st: BusState) -> str:
+    return urlencode([("departureDate", st.day.isoformat()), ("totalPassengers", st.passengers)])
+
+
+def parse_bus(q: Any, ctx: SiteCtx) -> BusState:
+    o, d = ctx.inv.city_by_id(q.get("originId")), ctx.inv.city_by_id(q.get("destinationId"))
+    day = parse_date(q.get("departureDate"))
+    if not day:
+        raise BadState("choose a travel date")
+    w = q.get("time", "")
+    return BusState(o.id if o else 0, d.id if d else 0, day, to_int(q.get("totalPassengers"), 1, 1, 9),
+                    frozenset(q.getlist("operator")), w if w in dict(WINDOWS) else "",
+                    to_int(q.get("maxFare"), 0, 0, 10000), q.get("sort") if q.get("sort") in BUS_SORTS else "departure")
+
+
+def bus_facts(ctx: SiteCtx, st: BusState) -> dict[str, Any]:
+    f: dict[str, Any] = {"origin": ctx.inv.city_by_id(st.origin_id).name, "destination": ctx.inv.city_by_id(st.dest_id).name,
+                         "departure_date": st.day.isoformat(), "passengers": st.passengers}
+    if st.operators:
+        ops = sorted(st.operators)
+        f["operator"] = ops[0] if len(ops) == 1 else ops
+    if st.max_price:
+        f["max_price"] = st.max_price
+    return f
+
+
+def _bus_form(ctx: SiteCtx, q: Any, error: str = "") -> dict[str, Any]:
+    return {"error": error, "q": q, "fmt_hint": FMT_HINT.get(ctx.spec.date_widget, ""), "action": "/go/bus"}
+
+
+@page("home")
+async def bus_home(request: Request, ctx: SiteCtx) -> Response:
+    return ctx.render(request, "bus_home.html", "home", **_bus_form(ctx, {}))
+
+
+@page("home")
+async def bus_go(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        st = read_bus(request.query_params, ctx.spec, ctx.inv)
+    except BadState as e:
+        return ctx.render(request, "bus_home.html", "home", **_bus_form(ctx, request.query_params, str(e)))
+    return RedirectResponse(bus_url(st), status_code=303)
+
+
+@page("results")
+async def bus_results(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        st = parse_bus(request.query_params, ctx)
+    except BadState as e:
+        return ctx.error(request, 404, str(e))
+    if not st.origin_id or not st.dest_id:
+        return ctx.error(request, 404, "we do not serve one of these stops")
+    all_trips = ctx.inv.search_buses(st.origin_id and ctx.inv.city_by_id(st.origin_id), ctx.inv.city_by_id(st.dest_id),
+                                     st.day, st.passengers)
+    trips = ctx.inv.search_buses(ctx.inv.city_by_id(st.origin_id), ctx.inv.city_by_id(st.dest_id), st.day,
+                                 st.passengers, st.filters(), st.sort)
+    base = _base(st)
+    return ctx.render(
+        request, "bus_results.html", "results", bus_facts(ctx, st), st=st, o=ctx.inv.city_by_id(st.origin_id),
+        d=ctx.inv.city_by_id(st.dest_id),
+        cards=[(t, f"/journey-planner/journey/{t.id}?{base}") for t in trips],
+        operators=[(op, op in st.operators, bus_url(st.with_(operators=st.operators ^ {op})))
+                   for op in sorted({t.operator for t in all_trips})],
+        window_opts=[(w, label, bus_url(st.with_(window="" if st.window == w else w))) for w, label in WINDOWS],
+        sorts=[(s, s.capitalize(), bus_url(st.with_(sort=s))) for s in BUS_SORTS],
+        clear_url=bus_url(BusState(st.origin_id, st.dest_id, st.day, st.passengers)))
+
+
+def _trip(request: Request, ctx: SiteCtx, trip_id: Any) -> tuple[BusState, BusTrip]:
+    q = request.query_params
+    day = parse_date(q.get("departureDate"))
+    t = ctx.inv.bus_trip(trip_id, day, to_int(q.get("totalPassengers"), 1, 1, 9)) if day else None
+    if t is None or not (t.day.weekday() >= 0):
+        raise BadState("we could not find that journey")
+    return BusState(t.origin_id, t.dest_id, day, t.passengers), t
+
+
+def _trip_facts(ctx: SiteCtx, st: BusState, t: BusTrip) -> dict[str, Any]:
+    f = bus_facts(ctx, st)
+    f.update(t.facts())
+    return f
+
+
+def _trip_record(t: BusTrip) -> dict[str, Any]:
+    return {"id": t.id, "operator": t.operator, "service": t.service, "origin": t.origin, "dest": t.dest,
+            "date": t.day.isoformat(), "dep_min": t.dep_min, "dur_min": t.dur_min, "price": t.price, "total": t.total}
+
+
+@page("listing")
+async def bus_listing(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        st, t = _trip(request, ctx, request.path_params["id"])
+    except BadState as e:
+        return ctx.error(request, 404, str(e))
+    return ctx.render(request, "bus_listing.html", "listing", _trip_facts(ctx, st, t), _trip_record(t), st=st, t=t,
+                      book_url=f"/basket?journeyId={t.id}&{_base(st)}", back_url=bus_url(st))
+
+
+@page("review")
+async def bus_review(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        st, t = _trip(request, ctx, request.query_params.get("journeyId"))
+    except BadState as e:
+        return ctx.error(request, 404, str(e))
+    return ctx.render(request, "bus_review.html", "review", _trip_facts(ctx, st, t), _trip_record(t), st=st, t=t,
+                      back_url=f"/journey-planner/journey/{t.id}?{_base(st)}")
+
+
+# ---------------------------------------------------------------- route finder
+def seg(name: str) -> str:
+    return quote(name.replace(" ", "-"))
+
+
+@page("home")
+async def routes_home(request: Request, ctx: SiteCtx) -> Response:
+    return ctx.render(request, "routes_home.html", "home", error="", q={}, action="/go/routes")
+
+
+@page("home")
+async def routes_go(request: Request, ctx: SiteCtx) -> Response:
+    q = request.query_params
+    try:
+        o = read_city(q, "origin", ctx.spec, ctx.inv, "a starting point", "routes")
+        d = read_city(q, "dest", ctx.spec, ctx.inv, "a destination", "routes")
+        if o.id == d.id:
+            raise BadState("Choose two different places")
+    except BadState as e:
+        return ctx.render(request, "routes_home.html", "home", error=str(e), q=q, action="/go/routes")
+    return RedirectResponse(f"/map/{seg(o.name)}/{seg(d.name)}", status_code=303)
+
+
+def _places(request: Request, ctx: SiteCtx) -> tuple[Any, Any]:
+    o = ctx.inv.city(request.path_params["o"].replace("-", " "))
+    d = ctx.inv.city(request.path_params["d"].replace("-", " "))
+    if not o or not d:
+        raise BadState("we do not know one of these places")
+    return o, d
+
+
+@page("results")
+async def routes_results(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        o, d = _places(request, ctx)
+    except BadState as e:
+        return ctx.error(request, 404, str(e))
+    modes = [m for m in request.query_params.get("modes", "").split(",") if m in MODES]
+    opts = ctx.inv.routes(o, d, modes or None)
+    all_modes = sorted({x.mode for x in ctx.inv.routes(o, d)})
+    base = f"/map/{seg(o.name)}/{seg(d.name)}"
+    facts: dict[str, Any] = {"origin": o.name, "destination": d.name}
+    if len(modes) == 1:
+        facts["mode"] = modes[0]
+    chips = []
+    for m in all_modes:
+        new = sorted(set(modes) ^ {m})
+        chips.append((m, m in modes, base + (f"?modes={','.join(new)}" if new else "")))
+    return ctx.render(request, "routes_results.html", "results", facts, o=o, d=d, opts=opts, chips=chips,
+                      detail=lambda x: f"/s/{seg(o.name)}/{seg(d.name)}/{x.mode}", clear_url=base)
+
+
+@page("listing")
+async def routes_listing(request: Request, ctx: SiteCtx) -> Response:
+    try:
+        o, d = _places(request, ctx)
+        opt = next((x for x in ctx.inv.routes(o, d) if x.mode == request.path_params["mode"]), None)
+        if opt is None:
+            raise BadState("there is no such way to travel between these places")
+    except BadState as e:
+        return ctx.error(request, 404, str(e))
+    rec = {"id": opt.id, "mode": opt.mode, "duration_min": opt.duration_min, "price_low": opt.price_low,
+           "price_high": opt.price_high, "transfers": opt.transfers, "carrier": opt.carrier}
+    return ctx.render(request, "routes_listing.html", "listing", {"origin": o.name, "destination": d.name,
+                                                                   **opt.facts()}, rec, o=o, d=d, opt=opt,
+                      back_url=f"/map/{seg(o.name)}/{seg(d.name)}")
+
+
+def bus_routes() -> list[Route]:
+    return [Route("/", bus_home), Route("/go/bus", bus_go), Route("/journey-planner/journeys", bus_results),
+            Route("/journey-planner/journey/{id:int}", bus_listing), Route("/basket", bus_review)]
+
+
+def route_finder_routes() -> list[Route]:
+    return [Route("/", routes_home), Route("/go/routes", routes_go), Route("/map/{o}/{d}", routes_results),
+            Route("/s/{o}/{d}", routes_results), Route("/s/{o}/{d}/{mode}", routes_listing)]
