@@ -76,11 +76,16 @@ def build(inv: Inventory, port: int = 8700, seed: int = SEED) -> list[Task]:
 
 
 @lru_cache(maxsize=8)
-def _cached(today: dt.date, port: int) -> tuple[Task, ...]:
-    inv = Inventory(cached_inventory(seed=INVENTORY_SEED, today=today))
+def _cached(today: dt.date, port: int, inventory_seed: int) -> tuple[Task, ...]:
+    inv = Inventory(cached_inventory(seed=inventory_seed, today=today))
     return tuple(build(inv, port))
 
 
-def bookingarena_local(today: dt.date | None = None, port: int = 8700) -> list[Task]:
-    """The 120 benchmark tasks for `today` (default: the real today) with start URLs on `port`."""
-    return [t.model_copy(deep=True) for t in _cached(today or dt.date.today(), port)]
+def bookingarena_local(today: dt.date | None = None, port: int = 8700,
+                       inventory_seed: int = INVENTORY_SEED) -> list[Task]:
+    """The 120 benchmark tasks for `today` (default: the real today) with start URLs on `port`.
+
+    `today` and `inventory_seed` must be those the sites are served with (`rollwright sites serve
+    --today ... --seed ...`; both default alike), since feasibility holds on that inventory.
+    """
+    return [t.model_copy(deep=True) for t in _cached(today or dt.date.today(), port, inventory_seed)]

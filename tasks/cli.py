@@ -155,9 +155,14 @@ def register(app: typer.Typer) -> None:
             tasks = load_task_file(file)
         except TaskError as e:
             _fail(str(e))
+        from tasks.webvoyager import is_webvoyager_layout, write_webvoyager_file
+
         fresh, moved = refresh_tasks(tasks, _date(today) or dt.date.today())
         target = out or file
-        write_task_file(target, fresh)
+        if is_webvoyager_layout(file) and all(t.source == "webvoyager" for t in fresh):
+            write_webvoyager_file(target, fresh)  # keep WebVoyager's own layout
+        else:
+            write_task_file(target, fresh)
         typer.echo(f"{moved} of {len(tasks)} tasks had past dates and were moved; wrote {target}")
 
     @sub.command("llm-generate")

@@ -10,7 +10,10 @@ live sites; pruning those is out of scope here.
 from __future__ import annotations
 
 import datetime as dt
+import json
+import os
 import pathlib
+import tempfile
 
 from rollwright.schema import Task
 from tasks.files import load_task_file
@@ -25,3 +28,30 @@ def load_webvoyager(path: str | pathlib.Path | None = None, today: dt.date | Non
     if today is not None:
         tasks, _ = refresh_tasks(tasks, today)
     return tasks
+
+
+def is_webvoyager_layout(path: str | pathlib.Path) -> bool:
+    """True when the file's first record has WebVoyager's fields (web_name, id, ques, web)."""
+    from tasks.files import WEBVOYAGER_KEYS
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                if line.strip():
+                    row = json.loads(line)
+                    return isinstance(row, dict) and WEBVOYAGER_KEYS <= row.keys()
+    except (OSError, ValueError):
+        return False
+    return False
+
+
+def write_webvoyager_file(path: str | pathlib.Path, tasks: list[Task]) -> int:
+    """Write tasks back in WebVoyager's own layout (so its tools keep reading the file), atomically."""
+    p = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        for t in tasks:
+            row = {"web_name": t.site, "id": t.task_id, "ques": t.intent, "web": t.start_url}
+            f.write(json.dumps(row, ensure_ascii=False) + "\n")
+    os.replace(tmp, p)
+    return len(tasks)

@@ -27,6 +27,7 @@ _AMENITY = {
     "free_cancellation": ["with free cancellation", "that can be cancelled for free"],
     "breakfast": ["with breakfast included", "that includes breakfast"],
 }
+_CABIN = {"first": "first-class", "business": "business-class"}
 _SELECT_END = ["and open its page", "and take me to its listing page", "and open the one you pick",
                "then go to its booking page", "and pick one of them"]
 _SEARCH_OPEN = ["Search for", "Show me", "Look up", "Search"]
@@ -107,7 +108,7 @@ def stay_intent(c: dict[str, Any], rng: random.Random, hotel: bool, place: str) 
     if "bedrooms" in c:
         n = c["bedrooms"]
         details.append(rng.choice([f"with at least {_plural(n, 'bedroom')}", f"with {n}+ bedrooms"]) if n > 1
-                       else "with a bedroom or more")
+                       else "with at least 1 bedroom")
     details += _amenities(c, rng)
     if "min_rating" in c:
         details.append(rng.choice([f"rated {_rating(c['min_rating'])} or higher",
@@ -118,13 +119,14 @@ def stay_intent(c: dict[str, Any], rng: random.Random, hotel: bool, place: str) 
     rng.shuffle(details)
     dates = _stay_dates(c, rng)
     head = f"{rng.choice(_SELECT_OPEN if select else _SEARCH_OPEN)} {_a(noun) if select else noun + 's'} in {place}"
-    if rng.random() < 0.5:
-        body = [head, dates, *details]
+    if len(details) > 2:
+        text = f"{head} {dates}, " + ", ".join(details)
+    elif rng.random() < 0.5:
+        text = _join([head, dates, *details])
     else:
-        body = [head, *details[:1], dates, *details[1:]]
-    text = _join(body)
-    if select:
-        text += " " + rng.choice(_SELECT_END) if rng.random() < 0.7 else ""
+        text = _join([head, *details[:1], dates, *details[1:]])
+    if select and rng.random() < 0.7:
+        text += ("," if len(details) > 2 else "") + " " + rng.choice(_SELECT_END)
     return _finish(text, rng)
 
 
@@ -134,7 +136,7 @@ def flight_intent(c: dict[str, Any], rng: random.Random, origin: str, dest: str)
     kind = "round-trip flight" if round_trip and ("trip_type" in c or rng.random() < 0.5) else (
         "one-way flight" if c.get("trip_type") == "one-way" else "flight")
     if "cabin_class" in c:
-        kind = f"{c['cabin_class']} {kind}"
+        kind = f"{_CABIN.get(c['cabin_class'], c['cabin_class'])} {kind}"
     if c.get("stops") == "nonstop":
         kind = f"nonstop {kind}"
     head = f"{rng.choice(_SELECT_OPEN if select else _SEARCH_OPEN)} {_a(kind) if select else kind + 's'} from {origin} to {dest}"
@@ -153,9 +155,10 @@ def flight_intent(c: dict[str, Any], rng: random.Random, origin: str, dest: str)
     if "max_price" in c:
         details.append(rng.choice([f"under {_price(c['max_price'])} per person", f"for no more than {_price(c['max_price'])} a ticket"]))
     rng.shuffle(details)
-    text = _join([head, dates, *details])
+    text = f"{head} {dates}, " + ", ".join(details) if len(details) > 2 else _join([head, dates, *details])
     if select:
-        text += " " + rng.choice(["and select it", "and choose one to continue", "and pick one of the results"])
+        text += ("," if len(details) > 2 else "") + " " + rng.choice(
+            ["and select it", "and choose one to continue", "and pick one of the results"])
     return _finish(text, rng)
 
 

@@ -123,3 +123,16 @@ def test_any_past_dates_land_in_the_window_with_spacing_kept(today, start, gaps)
     assert lo <= new[0] and new[-1] <= hi
     assert [(d - days[0]).days for d in days] == [(d - new[0]).days for d in new] or \
         [(d.month, d.day) for d in days] == [(d.month, d.day) for d in new]
+
+
+def test_cli_refresh_keeps_the_webvoyager_layout(tmp_path):
+    from tasks.webvoyager import DATA
+
+    out = tmp_path / "wv.jsonl"
+    res = CliRunner().invoke(app, ["tasks", "refresh-dates", str(DATA), "--today", "2027-01-10", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    rows = [json.loads(x) for x in out.read_text().splitlines()]
+    assert len(rows) == 643 and set(rows[0]) == {"web_name", "id", "ques", "web"}
+    booking = next(r for r in rows if r["id"] == "Booking--12")
+    assert "2024" not in booking["ques"] and "2027" in booking["ques"]
+    assert load_webvoyager(out)[0].intent == load_webvoyager()[0].intent  # non-booking text unchanged
