@@ -57,6 +57,10 @@ def test_sigkill_at_random_points_then_resume_gives_each_record_once(ray_session
     assert len(ids) == len(set(ids)), f"duplicates after kills {kills}"
     assert set(ids) == {traj_id(f"walk-{i:04d}", "walk", 0, 0) for i in range(n)}, f"kills {kills}"
     assert all(r["status"] == "stopped" for r in rows)
+    verdicts = RunStore(str(out)).read_table("verdicts", columns=["traj_id", "judge", "t"]).to_pylist()
+    keys = [(v["traj_id"], v["judge"], v["t"]) for v in verdicts]
+    assert len(keys) == len(set(keys)) and {k[0] for k in keys} == set(ids)  # verdicts once, none orphaned
+    assert len(keys) == 5 * n  # 4 clicks + stop per episode, one rule verdict each
     deadline = time.time() + 20  # browsers of killed drivers go with their actors
     while chromium_pids() - before and time.time() < deadline:
         time.sleep(0.5)

@@ -21,7 +21,7 @@ def main() -> None:
     ap.add_argument("--pages", type=int, default=4)
     ap.add_argument("--out", required=True)
     ap.add_argument("--resume", action="store_true")
-    ap.add_argument("--judges", default="")
+    ap.add_argument("--judges", default="rule")
     a = ap.parse_args()
     tasks = [Task(task_id=f"walk-{i:04d}", site="walk", start_url=f"http://{HOST}:{a.port}/?pages={a.pages}",
                   intent=f"walk {i}") for i in range(a.n)]
