@@ -172,7 +172,9 @@ def register(app: typer.Typer) -> None:
                       per_difficulty: int = typer.Option(3, help="tasks wanted per difficulty"),
                       out: Path = typer.Option(..., help="JSONL file; tasks already in it count as already made"),
                       today: str = typer.Option(None, help="YYYY-MM-DD (default: today)"),
-                      rounds: int = typer.Option(3, help="requests per site at most")) -> None:
+                      rounds: int = typer.Option(3, help="requests per site at most"),
+                      examples: Path = typer.Option(None, help="task file whose intents (by difficulty) are the "
+                                                              "few-shot examples; default: built-in seed tasks")) -> None:
         """Write new tasks for real websites with an LLM (stage 1 of the method).
 
         Example: rollwright tasks llm-generate --site https://www.kayak.com/ --llm-url http://127.0.0.1:8000/v1
@@ -184,7 +186,7 @@ def register(app: typer.Typer) -> None:
 
         try:
             summary = asyncio.run(run_llm_generation(site, llm_url, llm_model, per_difficulty, out,
-                                                     _date(today) or dt.date.today(), rounds))
+                                                     _date(today) or dt.date.today(), rounds, examples))
         except TaskError as e:
             _fail(str(e))
         typer.echo(summary)

@@ -97,10 +97,11 @@ def accept(replies: dict[str, list[str]], site: RealSite, today: dt.date, wanted
 
 async def llm_generate(client, site: RealSite, today: dt.date, per_difficulty: dict[str, int],
                        existing: list[Task] = (), rounds: int = 3, temperature: float = 0.8,
-                       max_tokens: int = 1500) -> GenerationReport:
+                       max_tokens: int = 1500, examples: dict[str, list[str]] | None = None) -> GenerationReport:
     """New tasks for `site`, asking up to `rounds` times until each difficulty has its count.
 
-    `client` is a policies.client.ChatClient (anything with `async chat(messages, ...)`).
+    `client` is a policies.client.ChatClient (anything with `async chat(messages, ...)`); `examples`
+    (task texts by difficulty) replace the built-in seed tasks.
     Server errors propagate (policies.errors); unreadable replies are counted and retried.
     """
     report = GenerationReport()
@@ -112,7 +113,7 @@ async def llm_generate(client, site: RealSite, today: dt.date, per_difficulty: d
         if not any(v > 0 for v in wanted.values()):
             break
         inp = PromptInputs(site=site, today=today, per_difficulty={d: v for d, v in wanted.items() if v > 0},
-                           examples=seed_examples(site, today), existing=made + [t.intent for t in report.accepted])
+                           examples=examples or seed_examples(site, today), existing=made + [t.intent for t in report.accepted])
         result = await client.chat(build_messages(inp), temperature=temperature, max_tokens=max_tokens)
         report.replies += 1
         try:

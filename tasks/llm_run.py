@@ -23,14 +23,23 @@ def sites_for(spec: str) -> list[RealSite]:
     return list(REAL_SITES) if spec.strip().lower() == "all" else [site_for_url(spec)]
 
 
+def examples_from(path: Path) -> dict[str, list[str]]:
+    """Few-shot examples from a task file: intents grouped by difficulty (unlabelled ones count as medium)."""
+    out: dict[str, list[str]] = {"easy": [], "medium": [], "hard": []}
+    for t in load_task_file(path):
+        out[t.difficulty or "medium"].append(t.intent)
+    return out
+
+
 async def run_llm_generation(site: str, llm_url: str, llm_model: str, per_difficulty: int, out: Path,
-                             today: dt.date, rounds: int = 3) -> str:
+                             today: dt.date, rounds: int = 3, examples: Path | None = None) -> str:
     """Generate for each site, append to `out`, and return a one-paragraph summary."""
     from policies.client import ChatClient
     from policies.errors import PolicyError
 
     if per_difficulty < 1 or rounds < 1:
         raise TaskError("--per-difficulty and --rounds must be at least 1")
+    shots = examples_from(examples) if examples else None
     tasks: list[Task] = load_task_file(out) if Path(out).exists() else []
     client = ChatClient(llm_url, model=llm_model, max_retries=2)
     accepted, reasons, lines = 0, Counter(), []
@@ -39,7 +48,7 @@ async def run_llm_generation(site: str, llm_url: str, llm_model: str, per_diffic
             existing = [t for t in tasks if t.site == s.host]
             try:
                 rep = await llm_generate(client, s, today, {d: per_difficulty for d in ("easy", "medium", "hard")},
-                                         existing=existing, rounds=rounds)
+                                         existing=existing, rounds=rounds, examples=shots)
             except PolicyError as e:
                 raise TaskError(f"LLM server at {llm_url} failed for {s.name}: {e}") from None
             known = {t.task_id for t in tasks}

@@ -104,9 +104,13 @@ def test_cli_llm_generate_appends_and_reuses_the_file(tmp_path):
         args = ["tasks", "llm-generate", "--site", "https://www.booking.com/", "--llm-url", llm.url,
                 "--llm-model", "scripted", "--per-difficulty", "1", "--rounds", "1", "--out", str(out),
                 "--today", "2027-01-10"]
-        r1 = CliRunner().invoke(app, args)
+        shots = tmp_path / "shots.jsonl"
+        shots.write_text(json.dumps({"task_id": "s1", "site": "x", "start_url": "https://x/", "difficulty": "hard",
+                                     "intent": "Find a quiet riad in Marrakech for a long weekend."}) + "\n")
+        r1 = CliRunner().invoke(app, args + ["--examples", str(shots)])
         assert r1.exit_code == 0, r1.output
         assert "3 new tasks" in r1.output
+        assert "[hard] Find a quiet riad in Marrakech" in llm.requests[0]["messages"][-1]["content"]
         r2 = CliRunner().invoke(app, args)
         assert r2.exit_code == 0, r2.output
         assert GOOD_EASY in llm.requests[1]["messages"][-1]["content"]
