@@ -27,3 +27,32 @@ def hf_server(tiny_model):
         yield server
     finally:
         server.stop()
+
+
+@pytest.fixture(scope="session")
+def page_server():
+    """The pages in tests/policies/pages on 127.0.0.1 (a free port), as the site staylane.test."""
+    import threading
+    from functools import partial
+    from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+    from pathlib import Path
+
+    class Quiet(SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    httpd = ThreadingHTTPServer(("127.0.0.1", 0), partial(Quiet, directory=str(Path(__file__).parent / "pages")))
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://staylane.test:{httpd.server_address[1]}"
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+
+
+@pytest.fixture(scope="session")
+async def browser():
+    webenv = pytest.importorskip("webenv.browser", reason="webenv's browser has not landed")
+    async with webenv.Browser.launch(host_map={"staylane.test": "127.0.0.1"}) as b:
+        yield b

@@ -1,0 +1,93 @@
+"""Spec strings and launch commands; ServerProcess start / health / stop on a real process."""
+
+import sys
+
+import pytest
+
+from policies.errors import ServerUnavailable, SpecError
+from policies.server import ServerProcess, discover_model, pool_for_urls
+from policies.specs import HfServeSpec, UrlSpec, VllmSpec, parse_teacher_spec
+from tests.support.scripted_llm import ScriptedLLM
+
+
+def test_url_list_spec():
+    spec = parse_teacher_spec("http://a:8000/v1, http://b:8001/v1;model=meta-llama/Llama-3.3-70B-Instruct")
+    assert spec == UrlSpec(urls=["http://a:8000/v1", "http://b:8001/v1"], model="meta-llama/Llama-3.3-70B-Instruct")
+
+
+def test_vllm_spec_and_its_command_line():
+    spec = parse_teacher_spec("vllm:meta-llama/Llama-3.1-405B-Instruct;tp=8;replicas=2;lora=student=/ckpt/a;"
+                              "max_model_len=32768")
+    assert isinstance(spec, VllmSpec) and spec.tensor_parallel_size == 8 and spec.replicas == 2
+    cmd = spec.command(8100)
+    assert cmd[1:3] == ["serve", "meta-llama/Llama-3.1-405B-Instruct"]
+    assert cmd[cmd.index("--port") + 1] == "8100" and cmd[cmd.index("--host") + 1] == "127.0.0.1"
+    assert cmd[cmd.index("--tensor-parallel-size") + 1] == "8"
+    assert "--enable-lora" in cmd and cmd[cmd.index("--lora-modules") + 1] == "student=/ckpt/a"
+    assert cmd[cmd.index("--max-model-len") + 1] == "32768"
+    assert spec.served_model == "student"  # requests name the adapter
+    assert "--enable-lora" not in parse_teacher_spec("vllm:m").command(1)
+
+
+def test_hf_spec_needs_a_model_directory(tiny_model, tmp_path):
+    spec = parse_teacher_spec(f"hf:{tiny_model};device=cpu")
+    assert isinstance(spec, HfServeSpec) and spec.served_model == str(tiny_model)
+    assert spec.command(9000)[-1] == str(tiny_model) and "--device" in spec.command(9000)
+    with pytest.raises(SpecError, match="not a model directory"):
+        parse_teacher_spec(f"hf:{tmp_path}")
+
+
+@pytest.mark.parametrize("text,message", [
+    ("", "expected URL"), ("gpt4", "expected URL"), ("vllm:", "expected URL"),
+    ("vllm:m;tp=two", "not a int"), ("vllm:m;tp=0", "greater than or equal to 1"),
+    ("vllm:m;colour=red", "unknown option"), ("vllm:m;lora=justname", "NAME=PATH"),
+    ("http://a/v1,ftp://b", "not an http"),
+])
+def test_bad_specs_give_one_clear_line(text, message):
+    with pytest.raises(SpecError, match=message) as e:
+        parse_teacher_spec(text)
+    assert "\n" not in str(e.value)
+
+
+def test_discover_model_and_pool_for_urls():
+    with ScriptedLLM("ok", model="served-name") as llm:
+        assert discover_model(llm.url) == "served-name"
+        pool = pool_for_urls(UrlSpec(urls=[llm.url, llm.url]))
+        assert pool.model == "served-name" and len(pool.clients) == 2
+    with pytest.raises(ServerUnavailable, match="cannot list the models"):
+        discover_model("http://127.0.0.1:9/v1")
+
+
+class EchoSpec(HfServeSpec):
+    """A launch spec whose command is a tiny OpenAI-ish server in Python (fast to start, a real process)."""
+
+    def command(self, port, host="127.0.0.1"):
+        code = ("import sys;from tests.support.scripted_llm import ScriptedLLM;import time;"
+                "s=ScriptedLLM('hi');s.port=int(sys.argv[1]);"
+                "import uvicorn;s._server.config.port=s.port;s._server.run()")
+        return [sys.executable, "-c", code, str(port)]
+
+
+class BrokenSpec(HfServeSpec):
+    def command(self, port, host="127.0.0.1"):
+        return [sys.executable, "-c", "import sys; print('bad weights'); sys.exit(3)"]
+
+
+def test_server_process_start_health_stop_restart(tmp_path):
+    server = ServerProcess(EchoSpec(path="echo"), log_path=tmp_path / "echo.log", startup_timeout_s=30,
+                           env={"PYTHONPATH": "."})
+    with server:
+        assert server.alive() and server.healthy()
+        pid = server.pid
+        server.kill()
+        assert not server.alive() and not server.healthy(timeout_s=0.5)
+        server.restart()
+        assert server.alive() and server.healthy() and server.pid != pid and server.restarts == 1
+    assert not server.alive() and server.pid is None
+
+
+def test_a_server_that_exits_while_starting_reports_its_log(tmp_path):
+    server = ServerProcess(BrokenSpec(path="x"), log_path=tmp_path / "bad.log", startup_timeout_s=30)
+    with pytest.raises(ServerUnavailable, match="exited with code 3.*bad weights"):
+        server.start()
+    server.stop()
