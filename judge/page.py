@@ -1,9 +1,10 @@
 """One observation as the rule judge reads it: the decoded URL and the tree text, parsed lazily.
 
-Why lazy: the rule judge must keep up with thousands of steps a second, so
-nothing is parsed that the task's constraints never ask about (a task
-without amenities never looks for checked filters). All lookups are a few
-compiled regexes over the whole text, not a loop over every line.
+Why lazy and regex-first: the rule judge must keep up with thousands of
+steps a second on one core, so nothing is parsed that the constraints never
+ask about, and lookups are compiled regexes over the whole text (C speed)
+rather than Python loops over every line. Lines are parsed only where a
+regex hit lands (a checked box, a field's value).
 """
 
 from __future__ import annotations
@@ -12,18 +13,21 @@ import re
 from functools import cached_property
 from urllib.parse import parse_qsl, unquote_plus, urlsplit
 
-from judge.places import fold
-
 _LINE = re.compile(r"^\[([^\]]*)\] \[([^\]]*)\] \[(.*?)\](?: \[((?:[\w-]+(?:: [^\]]*)?(?:, )?)+)\])?$")
-_STATE_LINE = re.compile(r"^.*(?:checked: true|pressed: true|selected|value: |valuetext: ).*$", re.M)
-_BUTTON_LINE = re.compile(r"^\[[^\]]*\] \[button\] .*$", re.M)
-_NONCONTENT_ROLES = {"link", "button", "option", "menuitem", "gridcell", "tab", "checkbox", "radio", "switch",
-                     "menuitemcheckbox", "menuitemradio", "clickable", "listbox", "combobox", "textbox",
-                     "searchbox", "spinbutton", "slider"}
+_ON_MARKS = ("checked: true", "pressed: true", "selected")
+_VALUE_MARKS = ("value: ",)
+CONTROL_ROLES = ("link", "button", "option", "menuitem", "gridcell", "tab", "checkbox", "radio", "switch",
+                 "menuitemcheckbox", "menuitemradio", "clickable", "listbox", "combobox", "textbox", "searchbox",
+                 "spinbutton", "slider")
+_CONTROL_LINE = re.compile(r"^\[[^\]\n]*\] \[(?:" + "|".join(CONTROL_ROLES) + r")\][^\n]*\n?", re.M)
 
 
-def _key(k: str) -> str:
-    return re.sub(r"[^a-z0-9]", "", k.lower())
+_KEY_DROP = re.compile(r"[^a-z0-9]")
+
+
+def key(k: str) -> str:
+    k = k.lower()
+    return k if k.isalnum() else _KEY_DROP.sub("", k)
 
 
 class Line:
@@ -46,12 +50,20 @@ class Line:
 
     @property
     def on(self) -> bool:
-        return self.props.get("checked") == "true" or self.props.get("pressed") == "true" or "selected" in self.props
+        p = self.props
+        return p.get("checked") == "true" or p.get("pressed") == "true" or "selected" in p
 
 
 def _prop(p: str) -> tuple[str, str]:
     k, _, v = p.partition(": ")
     return k.strip(), v.strip() if v else "true"
+
+
+def line_at(text: str, pos: int) -> tuple[int, int]:
+    """(start, end) of the line holding position `pos`."""
+    s = text.rfind("\n", 0, pos) + 1
+    e = text.find("\n", pos)
+    return s, (len(text) if e < 0 else e)
 
 
 class PageView:
@@ -66,16 +78,24 @@ class PageView:
 
     @cached_property
     def params(self) -> list[tuple[str, str]]:
-        """(folded key, decoded value) pairs of query and fragment; 'leg1=from:NYC,to:LAX' also yields (from, NYC)."""
+        """(folded key, decoded value) of query and fragment; 'leg1=from:NYC,to:LAX' also yields (from, NYC)."""
         out = []
         for part in (self._split.query, self._split.fragment):
+            if not part:
+                continue
             for k, v in parse_qsl(part, keep_blank_values=False):
-                out.append((_key(k), v))
-                if ":" in v and "," in v or re.fullmatch(r"[\w]+:[^,]+", v or ""):
-                    for sub in v.split(","):
+                out.append((key(k), v))
+                if ":" in v and not v.startswith(("http:", "https:")):
+                    for sub in re.split(r"[,;&]", v):
                         sk, _, sv = sub.partition(":")
                         if sv:
-                            out.append((_key(sk), sv))
+                            out.append((key(sk), sv))
+                            if "=" in sv:
+                                sk2, _, sv2 = sv.partition("=")
+                                out.append((key(sk2), sv2))
+                elif "=" in v:  # fs=stops=0
+                    sk, _, sv = v.partition("=")
+                    out.append((key(sk), sv))
         return out
 
     def param_values(self, keys: frozenset[str] | set[str]) -> list[str]:
@@ -89,52 +109,81 @@ class PageView:
     def path_segments(self) -> list[str]:
         return [s for s in self.path.split("/") if s]
 
-    @cached_property
-    def url_text(self) -> str:
-        """Decoded path and query values, for lookups that need no key."""
-        return " ".join([self.path.replace("-", " ").replace("/", " ")] + [v for _, v in self.params])
-
-    @cached_property
-    def url_fold(self) -> str:
-        return fold(self.url_text)
-
     # ------------------------------------------------------------ tree
     @cached_property
     def lines(self) -> list[str]:
         return self.tree.splitlines()
 
-    @cached_property
-    def state_lines(self) -> list[Line]:
-        """Lines of widgets that hold a state: checked, pressed, selected, or a value."""
-        return [Line(m.group()) for m in _STATE_LINE.finditer(self.tree)]
+    def _lines_marked(self, marks: tuple[str, ...]) -> list[Line]:
+        t = self.tree  # webenv writes properties in lower case: no need to lower the page
+        starts: set[int] = set()
+        for mark in marks:
+            i = t.find(mark)
+            while i >= 0:
+                starts.add(t.rfind("\n", 0, i) + 1)
+                i = t.find(mark, i + len(mark))
+        out = []
+        for s in sorted(starts):
+            e = t.find("\n", s)
+            out.append(Line(t[s:] if e < 0 else t[s:e]))
+        return out
 
     @cached_property
     def on_lines(self) -> list[Line]:
-        return [ln for ln in self.state_lines if ln.on]
+        """Checked, pressed or selected widgets (found by str.find: fast)."""
+        return [ln for ln in self._lines_marked(_ON_MARKS) if ln.on]
 
     @cached_property
     def valued_lines(self) -> list[Line]:
-        return [ln for ln in self.state_lines if ln.value]
+        """Widgets holding a value (a field, a select, a slider)."""
+        return [ln for ln in self._lines_marked(_VALUE_MARKS) if ln.value]
 
     @cached_property
     def lower(self) -> str:
         return self.tree.lower()
 
     @cached_property
-    def content_lines(self) -> list[Line]:
-        """Lines that state something (headings, text, summaries), not controls one could still pick."""
-        out = []
-        for raw in self.lines:
-            ln = Line(raw)
-            if ln.role not in _NONCONTENT_ROLES:
-                out.append(ln)
+    def head_lower(self) -> str:
+        """The first 2,000 characters, lower case: where interstitials and page titles say what they are."""
+        return self.tree[:2000].lower()
+
+    @cached_property
+    def content(self) -> str:
+        """The tree without controls one could still pick (links, buttons, options, fields): what the page states."""
+        return _CONTROL_LINE.sub("", self.tree)
+
+    @cached_property
+    def button_lines(self) -> list[str]:
+        """Button lines: they often summarise a state ('3 guests, 1 room', 'Pool ×'). Found by str.find."""
+        t, out = self.tree, []
+        i = t.find("] [button] [")
+        while i >= 0:
+            s = t.rfind("\n", 0, i) + 1
+            e = t.find("\n", i)
+            e = len(t) if e < 0 else e
+            out.append(t[s:e])
+            i = t.find("] [button] [", e)
         return out
 
     @cached_property
-    def button_lines(self) -> list[Line]:
-        """Buttons often summarise a state ('3 guests, 1 room', 'Feb 8 - Feb 10')."""
-        return [Line(m.group()) for m in _BUTTON_LINE.finditer(self.tree)]
+    def buttons(self) -> str:
+        return "\n".join(self.button_lines)
+
+    def buttons_with(self, words: tuple[str, ...]) -> list[str]:
+        """Button lines (lower case) holding any of `words`."""
+        low = self.buttons_lower
+        if not any(w in low for w in words):
+            return []
+        return [b for b in low.split("\n") if any(w in b for w in words)]
 
     @cached_property
-    def content_fold(self) -> str:
-        return "\n".join(fold(ln.name) for ln in self.content_lines)
+    def content_lower(self) -> str:
+        return self.content.lower()
+
+    @cached_property
+    def buttons_lower(self) -> str:
+        return self.buttons.lower()
+
+    @cached_property
+    def path_lower(self) -> str:
+        return self.path.lower()

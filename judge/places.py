@@ -22,11 +22,15 @@ _BUILTIN = {
 }
 
 
+_NONWORD = re.compile(r"[\W_]+")
+
+
 def fold(text: str) -> str:
     """Lower case, accents removed, punctuation to spaces, spaces squeezed: 'Montréal,' -> 'montreal'."""
-    t = unicodedata.normalize("NFKD", str(text))
-    t = "".join(c for c in t if not unicodedata.combining(c)).lower()
-    return " ".join(re.sub(r"[^\w]+", " ", t).split())
+    t = str(text)
+    if not t.isascii():
+        t = unicodedata.normalize("NFKD", t).encode("ascii", "ignore").decode()
+    return " ".join(_NONWORD.sub(" ", t.lower()).split())
 
 
 @lru_cache(maxsize=1)
@@ -85,10 +89,11 @@ def place_forms(canonical: str) -> list[str]:
     return forms_of.get(canonical) or [fold(canonical)]
 
 
-def place_codes(canonical: str) -> list[str]:
+@lru_cache(maxsize=4096)
+def place_codes(canonical: str) -> tuple[str, ...]:
     """Airport and metro codes of a place, upper case."""
     _, _, codes = _table()
-    return [c for c, n in codes.items() if n == canonical]
+    return tuple(c for c, n in codes.items() if n == canonical)
 
 
 def same_place(a: object, b: object) -> bool:
@@ -98,3 +103,21 @@ def same_place(a: object, b: object) -> bool:
     if ca and cb:
         return ca == cb
     return fold(str(a).split(",")[0]) == fold(str(b).split(",")[0])
+
+
+@lru_cache(maxsize=4096)
+def place_rx(canonical: str) -> tuple[tuple[str, ...], re.Pattern]:
+    """(first words, pattern) for every word form of a place, matched on LOWER-CASE raw text.
+
+    The first words let a caller skip the regex with a cheap `in` test."""
+    forms = place_forms(canonical)
+    alts = [r"[\W_]+".join(re.escape(w) for w in f.split()) for f in forms]
+    first = tuple(sorted({f.split()[0] for f in forms if f}))
+    return first, re.compile(r"(?<![a-z0-9])(?:" + "|".join(alts) + r")(?![a-z0-9])")
+
+
+@lru_cache(maxsize=4096)
+def code_rx(canonical: str) -> re.Pattern | None:
+    """Airport/metro codes of a place as whole upper-case tokens ('NYC-LAX'), on raw text, or None."""
+    codes = place_codes(canonical)
+    return re.compile(r"(?<![A-Za-z])(?:" + "|".join(codes) + r")(?![A-Za-z])") if codes else None

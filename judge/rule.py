@@ -1,15 +1,15 @@
 """The rule judge: deterministic per-constraint checks on the accessibility tree and the decoded URL.
 
 Why: it costs microseconds, needs no model, and is the second opinion that
-agreement filtering pairs with an LLM judge. Each constraint kind reads its
-evidence in tiers, strongest first: search state in the URL (keyed query
-values, then the path), then widgets that hold a state (a checked filter, a
-pressed chip, a field's value), then what the page states (headings,
-summaries, a listing's own details). The first tier that shows any value for
-the constraint decides it, so a stale value lower down cannot override the
-URL. Form contents on a home page count for nothing: a typed value is not a
-search until the site has run it. `made_selection` comes from the page kind
-(listing and review pages), read from path shapes and page cues.
+agreement filtering pairs with an LLM judge. Each constraint reads its
+evidence in tiers, strongest first, and stops at the first tier that shows
+any value for it: search state in the URL (keyed query values, then the
+path), then widgets that hold a state (a field's value, a checked filter, a
+pressed chip), then what the page states (headings, summaries, a listing's
+own details). So a stale value lower down cannot override the URL, and most
+steps never touch the tree. Page contents count for nothing on a home or
+bot-check page: a typed value is not a search until the site has run it.
+`made_selection` comes from the page kind (listing and review pages).
 """
 
 from __future__ import annotations
@@ -21,50 +21,50 @@ from typing import Any, Callable
 from judge import rule_cues as C
 from judge.base import TREE_URL, JudgeInputs, verdict
 from judge.dates import DateMention, Locale, find_dates
-from judge.page import Line, PageView
-from judge.places import canonical_place, fold, place_codes, place_forms
-from judge.values import category, kind_of, matches, to_bool, to_int, to_number, CATEGORY_SYNONYMS
+from judge.page import PageView, line_at
+from judge.places import canonical_place, code_rx, fold, place_rx
+from judge.values import CATEGORY_SYNONYMS, category, kind_of, matches, to_bool, to_int, to_number
 from rollwright.schema import Constraint, ConstraintVerdict, Step, Task, Verdict
 
 Check = tuple[Any, bool]  # (agent_state, matching)
+F0: frozenset[str] = frozenset()
 
 
 def page_kind(v: PageView) -> str:
-    """home | results | listing | review | botcheck, from the URL path and page cues."""
-    text = v.lower
-    if any(c in text for c in C.BOTCHECK_CUES):
-        return "botcheck"
+    """home | results | listing | review | botcheck | other: the URL path first, page cues when it says nothing."""
     path = v.path
-    if C.REVIEW_PATH.search(path) or sum(c in text for c in C.REVIEW_CUES) >= 2:
+    if C.BOTCHECK_PATH.search(path) or any(c in v.head_lower for c in C.BOTCHECK_CUES):
+        return "botcheck"
+    if C.REVIEW_PATH.search(path):
         return "review"
     if C.LISTING_PATH.search(path):
         return "listing"
-    results = bool(C.RESULTS_PATH.search(path)) or any(c in text for c in C.RESULTS_CUES)
-    if not results and any(c in text for c in C.LISTING_CUES):
+    if C.RESULTS_PATH.search(path):
+        return "results"
+    low = v.lower
+    if sum(c in low for c in C.REVIEW_CUES) >= 2:
+        return "review"
+    results = any(c in low for c in C.RESULTS_CUES)
+    if not results and any(c in low for c in C.LISTING_CUES):
         return "listing"
     if results:
         return "results"
     return "home" if path in ("", "/") else "other"
 
 
-@lru_cache(maxsize=4096)
-def _code_rx(code: str) -> re.Pattern:
-    return re.compile(rf"(?<![A-Za-z]){code}(?![A-Za-z])")
-
-
-def _has_place(canon: str, folded: str, raw: str = "") -> bool:
-    padded = f" {folded} "
-    if any(f" {f} " in padded for f in place_forms(canon)):
-        return True
-    return bool(raw) and any(_code_rx(c).search(raw) for c in place_codes(canon))
-
-
-def _place_pos(canon: str, folded: str, raw: str) -> int:
+def _place_in(canon: str, raw: str, low: str | None = None) -> int:
+    """Position of the first mention of the place (a word form, or a code) in raw text; -1 if none."""
+    low = raw.lower() if low is None else low
+    first, rx = place_rx(canon)
     best = -1
-    for f in place_forms(canon):
-        i = f" {folded} ".find(f" {f} ")
-        if i >= 0 and (best < 0 or i < best):
-            best = i
+    if any(w in low for w in first):
+        m = rx.search(low)
+        best = m.start() if m else -1
+    crx = code_rx(canon)
+    if crx is not None:
+        m2 = crx.search(raw)
+        if m2 and (best < 0 or m2.start() < best):
+            best = m2.start()
     return best
 
 
@@ -80,20 +80,19 @@ class RuleJudge:
     def locale_for(self, site: str) -> Locale:
         if callable(self._locale):
             return self._locale(site)
-        if self._locale:
-            return self._locale
-        return _site_locale(site)
+        return self._locale or _site_locale(site)
 
     async def judge(self, task: Task, step: Step, history: list[Step]) -> Verdict:
         return self.judge_sync(task, step)
 
     def judge_sync(self, task: Task, step: Step) -> Verdict:
-        view = PageView(step.url, step.axtree, self.inputs.url, self.inputs.tree)
-        ctx = _Ctx(view, self.locale_for(task.site), task)
+        ctx = _Ctx(PageView(step.url, step.axtree, self.inputs.url, self.inputs.tree), self.locale_for(task.site), task)
         out = []
         for c in task.constraints:
             state, ok = ctx.check(c)
-            out.append(ConstraintVerdict(name=c.name, ground_truth=c.value, agent_state=state, matching=ok))
+            # model_construct: the fields are ours and typed already; validation would double the cost
+            out.append(ConstraintVerdict.model_construct(name=c.name, ground_truth=c.value, agent_state=state,
+                                                         matching=bool(ok), flagged=None))
         return verdict(self.name, step, out)
 
 
@@ -102,14 +101,13 @@ def _site_locale(site: str) -> Locale:
     try:
         from sites.catalog import site_by_name
 
-        spec = site_by_name(site)
-        return "eu" if "eu" in spec.date_widget or spec.url_style.endswith("_eu") else "us"
+        return "eu" if site_by_name(site).date_widget == "typed_eu" else "us"
     except Exception:  # noqa: BLE001 - not an offline site: US formats
         return "us"
 
 
 class _Ctx:
-    """The checks for one page; lazily computed page facts shared by every constraint."""
+    """The checks for one page; page facts computed once, on first use."""
 
     def __init__(self, view: PageView, locale: Locale, task: Task):
         self.v, self.locale, self.task = view, locale, task
@@ -127,27 +125,30 @@ class _Ctx:
 
     def check(self, c: Constraint) -> Check:
         kind = c.kind if c.kind != "text" else kind_of(c.name)
-        fn = getattr(self, f"_{kind}", self._text)
-        return fn(c)
+        return getattr(self, f"_{kind}", self._text)(c)
 
-    # ------------------------------------------------------------ selection
     def _selection(self, c: Constraint) -> Check:
         sel = self.kind in ("listing", "review")
         return sel, matches("selection", c.value, sel)
 
     # ------------------------------------------------------------ places
+    def _keyed_place(self, canon: str, keys: frozenset[str]) -> Check | None:
+        vals = self.v.param_values(keys)
+        places = [x for x in vals if _place_in(canon, x) >= 0 or canonical_place(x)]
+        if not places:
+            return None
+        hit = next((x for x in places if _place_in(canon, x) >= 0), None)
+        return (hit or places[0]), hit is not None
+
     def _location(self, c: Constraint) -> Check:
         canon = canonical_place(c.value) or str(c.value)
-        v = self.v
-        keyed = v.param_values(C.URL_KEYS.get(c.name, C.URL_KEYS["location"]))
-        places = [x for x in keyed if canonical_place(x) or _has_place(canon, fold(x), x)]
-        if places:
-            hit = next((x for x in places if _has_place(canon, fold(x), x)), None)
-            return (hit or places[0]), hit is not None
-        if _has_place(canon, fold(v.path.replace("-", " ")), v.path):
+        got = self._keyed_place(canon, C.URL_KEYS.get(c.name, C.URL_KEYS["location"]))
+        if got:
+            return got
+        if _place_in(canon, self.v.path.replace("-", " ")) >= 0:
             return canon, True
-        if self.searched and (_has_place(canon, v.content_fold) or
-                              any(_has_place(canon, fold(ln.value)) for ln in v.valued_lines)):
+        if self.searched and (_place_in(canon, self.v.content, self.v.content_lower) >= 0 or
+                              any(_place_in(canon, ln.value) >= 0 for ln in self.v.valued_lines)):
             return canon, True
         return None, False
 
@@ -159,214 +160,239 @@ class _Ctx:
 
     def _endpoint(self, c: Constraint, role: str) -> Check:
         canon = canonical_place(c.value) or str(c.value)
-        v = self.v
-        keyed = v.param_values(C.URL_KEYS[role])
-        places = [x for x in keyed if canonical_place(x) or _has_place(canon, fold(x), x)]
-        if places:
-            hit = next((x for x in places if _has_place(canon, fold(x), x)), None)
-            return (hit or places[0]), hit is not None
+        got = self._keyed_place(canon, C.URL_KEYS[role])
+        if got:
+            return got
         other_name = "destination" if role == "origin" else "origin"
         other = next((x.value for x in self.task.constraints if x.name == other_name), None)
-        other_canon = canonical_place(other) if other else None
-        path_f = fold(v.path.replace("-", " / "))
-        p_me = _place_pos(canon, path_f, v.path)
-        if p_me < 0 and any(_code_rx(code).search(v.path) for code in place_codes(canon)):
-            p_me = min(m.start() for code in place_codes(canon) for m in [_code_rx(code).search(v.path)] if m)
-            path_f = v.path
+        other_canon = (canonical_place(other) or str(other)) if other else None
+        path = self.v.path
+        p_me = _place_in(canon, path)
         if p_me >= 0:
-            p_other = _place_pos(other_canon, path_f, v.path) if other_canon else -1
-            if p_other < 0 and other_canon:
-                m = [_code_rx(code).search(v.path) for code in place_codes(other_canon)]
-                p_other = min((x.start() for x in m if x), default=-1)
-            ok = p_other < 0 or (p_me < p_other) == (role == "origin")
-            return canon, ok
+            p_other = _place_in(other_canon, path) if other_canon else -1
+            return canon, p_other < 0 or (p_me < p_other) == (role == "origin")
         if not self.searched:
             return None, False
-        pairs = [(fold(ln.name), ln.value or "") for ln in self.v.valued_lines]
-        pairs += [("", ln.name) for ln in self.v.content_lines]
-        for label, text in pairs:
-            f = fold(text)
-            pos = _place_pos(canon, f, text)
-            if pos < 0:
-                continue
-            if _endpoint_slot(label or f[:pos], f, pos) == role:
+        for ln in self.v.valued_lines:
+            if _place_in(canon, ln.value) >= 0 and _endpoint_slot(fold(ln.name), "", 0) == role:
+                return canon, True
+        text = self.v.content + "\n" + self.v.buttons
+        low = text.lower()
+        for m in place_rx(canon)[1].finditer(low):
+            s, e = line_at(text, m.start())
+            if _endpoint_slot(fold(text[s:m.start()]), fold(text[m.start():e]), 0) == role:
                 return canon, True
         return None, False
 
     # ------------------------------------------------------------ dates
     def _date(self, c: Constraint) -> Check:
         want = str(c.value)
-        tiers = self._date_tiers(c.name)
-        for tier in tiers:
-            if tier:
-                hit = next((m for m in tier if _same(m, want)), None)
-                m = hit or tier[0]
-                return m.iso(int(want[:4]) if want[:4].isdigit() else None), hit is not None
+        year = int(want[:4]) if want[:4].isdigit() else None
+        for tier in self._date_tiers(c.name):
+            ms = tier()
+            if ms:
+                hit = next((m for m in ms if _same(m, want)), None)
+                return (hit or ms[0]).iso(year), hit is not None
         return None, False
 
-    def _date_tiers(self, name: str) -> list[list[DateMention]]:
+    def _date_tiers(self, name: str):
         v, loc = self.v, self.locale
         keys = C.URL_KEYS.get(name, C.URL_KEYS["date"])
-        keyed = [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
-        path = find_dates(v.path, loc)
         pos = 0 if name in ("start_date", "departure_date", "date") else 1
-        path_tier = [path[pos]] if len(path) > pos else []
-        tree_tier: list[DateMention] = []
-        if self.searched:
-            labels = C.LABELS.get(name, C.LABELS["date"])
-            rivals = {lab for n, labs in C.LABELS.items() if n != name and n in _NAMES_OF(self.task) for lab in labs}
-            for ln in v.valued_lines:
-                lab = fold(ln.name)
-                ms = find_dates(ln.value or "", loc)
-                if ms and _labelled(lab, labels, rivals):
-                    tree_tier.append(ms[0])
-            if not tree_tier:
-                tree_tier = self._dates_in_text(labels, rivals, pos)
-        return [keyed, path_tier, tree_tier]
+        labels = C.LABELS.get(name, C.LABELS["date"])
 
-    def _dates_in_text(self, labels, rivals, pos: int) -> list[DateMention]:
-        out = []
-        for ln in self.v.content_lines + self.v.on_lines:
-            ms = find_dates(ln.name, self.locale)
-            if not ms:
-                continue
-            if len(ms) >= 2 and re.search(r"[–—-]|\bto\b|→", ln.name[ms[0].end:ms[1].start]):
-                out.append(ms[min(pos, 1)])
-                continue
-            for m in ms:
-                before = fold(ln.name[:m.start])
-                if _labelled(before[-40:], labels, rivals):
+        def keyed():
+            return [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
+
+        def path():
+            ms = find_dates(v.path, loc)
+            return [ms[pos]] if len(ms) > pos else []
+
+        def rivals():
+            names = {c.name for c in self.task.constraints}
+            return {lab for n, labs in C.LABELS.items() if n != name and n in names for lab in labs} - set(labels)
+
+        def widgets():
+            if not self.searched:
+                return []
+            riv = rivals()
+            return [ms[0] for ln in v.valued_lines for ms in [find_dates(ln.value, loc)]
+                    if ms and _labelled(fold(ln.name), labels, riv)]
+
+        def text():
+            if not self.searched:
+                return []
+            riv, out = rivals(), []
+            body = v.content + "\n" + "\n".join(ln.raw for ln in v.on_lines) + "\n" + v.buttons
+            ms = find_dates(body, loc)
+            for i, m in enumerate(ms):
+                s, e = line_at(body, m.start)
+                nxt = ms[i + 1] if i + 1 < len(ms) and ms[i + 1].start < e else None
+                prv = ms[i - 1] if i > 0 and ms[i - 1].end > s else None
+                if nxt and _RANGE.search(body[m.end:nxt.start]):
+                    if pos == 0:
+                        out.append(m)
+                    continue
+                if prv and _RANGE.search(body[prv.end:m.start]):
+                    if pos == 1:
+                        out.append(m)
+                    continue
+                if _labelled(fold(body[max(s, m.start - 60):m.start]), labels, riv):
                     out.append(m)
-        return out
+            return out
+
+        return [keyed, path, widgets, text]
 
     # ------------------------------------------------------------ counts
     def _count(self, c: Constraint) -> Check:
         want = to_int(c.value)
         for tier in self._count_tiers(c.name):
-            if tier:
-                return tier[0] if want not in tier else want, want in tier
+            ns = tier()
+            if ns:
+                return (want if want in ns else ns[0]), want in ns
         return None, False
 
-    def _count_tiers(self, name: str) -> list[list[int]]:
+    def _count_tiers(self, name: str):
         v = self.v
-        keyed = [n for n in (_count_value(x) for x in v.param_values(C.URL_KEYS.get(name, F0))) if n is not None]
-        if not keyed and name in ("guests", "passengers"):
-            parts = [[n for n in (_count_value(x) for x in v.param_values(C.URL_KEYS[k])) if n is not None]
-                     for k in C.COUNT_ALL_GUESTS]
-            if parts[0]:
-                keyed = [parts[0][0] + (parts[1][0] if parts[1] else 0)]
         nouns = C.COUNT_NOUNS.get(name, (name,))
-        path = [int(m.group(1)) for m in re.finditer(rf"(\d+)\s?(?:{'|'.join(nouns)})\b", v.path, re.I)]
-        widgets, text = [], []
-        if self.searched:
-            for ln in v.valued_lines:
-                lab = fold(ln.name)
-                if any(re.search(rf"\b{n}\b", lab) for n in nouns):
-                    n = to_int(ln.value)
-                    if n is not None:
-                        widgets.append(n)
-            if not widgets:
-                rx = _count_rx(nouns)
-                for ln in [*v.content_lines, *v.button_lines]:
-                    f = fold(ln.name)
-                    found = [to_int(m.group(1) or m.group(2)) for m in rx.finditer(f)]
-                    if name == "guests" and not found:
-                        a = [to_int(m.group(1) or m.group(2)) for m in _count_rx(C.COUNT_NOUNS["adults"]).finditer(f)]
-                        k = [to_int(m.group(1) or m.group(2)) for m in _count_rx(C.COUNT_NOUNS["children"]).finditer(f)]
-                        if a:
-                            found = [a[0] + (k[0] if k else 0)]
-                    text += [n for n in found if n is not None]
+
+        def keyed():
+            got = [n for n in (_count_value(x) for x in v.param_values(C.URL_KEYS.get(name, F0))) if n is not None]
+            if not got and name in ("guests", "passengers"):
+                a = [n for n in map(_count_value, v.param_values(C.URL_KEYS["adults"])) if n is not None]
+                k = [n for n in map(_count_value, v.param_values(C.URL_KEYS["children"])) if n is not None]
+                if a:
+                    got = [a[0] + (k[0] if k else 0)]
+            return got
+
+        def path():
+            return [int(m.group(1)) for m in _count_rx(nouns, digits_only=True).finditer(v.path_lower)]
+
+        def widgets():
+            if not self.searched:
+                return []
+            rx = _noun_rx(nouns)
+            return [n for ln in v.valued_lines if rx.search(ln.name.lower()) for n in [to_int(ln.value)] if n is not None]
+
+        def text():
+            if not self.searched:
+                return []
+            body = v.content_lower + "\n" + v.buttons_lower
+            if not any(n in body for n in nouns):
+                return []
+            found = [to_int(m.group(1) or m.group(2)) for m in _count_rx(nouns).finditer(body)]
+            if name == "guests" and not found:
+                for m in _count_rx(C.COUNT_NOUNS["adults"]).finditer(body):
+                    s, e = line_at(body, m.start())
+                    kids = _count_rx(C.COUNT_NOUNS["children"]).search(body, m.end(), e)
+                    found.append(to_int(m.group(1) or m.group(2)) + (to_int(kids.group(1) or kids.group(2)) if kids else 0))
+            return [n for n in found if n is not None]
+
         return [keyed, path, widgets, text]
 
     # ------------------------------------------------------------ amenities, categories
     def _amenity(self, c: Constraint) -> Check:
-        names = C.AMENITY_NAMES.get(c.name, (fold(c.name.replace("_", " ")),))
-        keys = {re.sub(r"[^a-z0-9]", "", n) for n in (*names, c.name)}
-        v = self.v
+        names = C.AMENITY_NAMES.get(c.name, (c.name.replace("_", " "),))
+        keys = _amenity_keys(c.name, names)
         on = False
-        for k, x in v.params:
+        for k, x in self.v.params:
             if k in keys or k.rstrip("s") in keys or k.replace("included", "") in keys:
-                b = to_bool(x)
-                on = on or b is True or (to_int(x) or 0) > 0
-            elif any(re.sub(r"[^a-z0-9]", "", t) in keys for t in re.split(r"[,;|\s]+", x.lower()) if t):
+                on = on or to_bool(x) is True or (to_int(x) or 0) > 0
+            elif any(t in keys for t in _TOKENS.split(x.lower()) if t):
                 on = True
         if not on:
-            on = any(_names_it(fold(ln.name), names) for ln in v.on_lines) or self._chip(names)
+            rx = _names_rx(names)
+            on = any(rx.search(ln.name.lower()) for ln in self.v.on_lines) or any(
+                rx.search(b) for b in self.v.buttons_with(_CHIP_WORDS))
+        if not on and self.kind in ("listing", "review"):
+            on = self._listing_has(names)
         return on, matches("amenity", c.value, on)
 
-    def _chip(self, names) -> bool:
-        """A removable chip ('Pool ×', 'Remove filter: Pool') is an applied filter."""
-        for raw in self.v.lines:
-            low = raw.lower()
-            if ("remove" in low or "×" in raw or "✕" in raw or "clear" in low) and "[button]" in low:
-                f = fold(low)
-                if _names_it(f, names):
-                    return True
+    def _listing_has(self, names) -> bool:
+        """A listing's own amenity list: the name stated on the page, not negated ('No pets')."""
+        low = self.v.content_lower
+        for m in _names_rx(names).finditer(low):
+            s, _ = line_at(low, m.start())
+            if not re.search(r"\b(?:no|not|without)\b[^\n]{0,12}$", low[s:m.start()]):
+                return True
         return False
 
     def _category(self, c: Constraint) -> Check:
         want = category(c.value)
-        forms = {fold(want)} | {fold(s) for k, vs in CATEGORY_SYNONYMS.items() if fold(k) == want for s in vs}
+        rx = _category_rx(want)
         v = self.v
         for x in [*(x for _, x in v.params), *v.path_segments]:
-            if category(x) == want or any(f" {f} " in f" {fold(x)} " for f in forms):
+            if category(x) == want or rx.search(x.lower().replace("-", " ").replace("_", " ")):
                 return x, True
         for ln in [*v.on_lines, *v.valued_lines]:
             text = ln.value if ln.value else ln.name
-            if category(text) == want or any(f" {f} " in f" {fold(text)} " for f in forms):
+            if category(text) == want or rx.search(text.lower()):
                 return text, True
-        if self.kind in ("listing", "review") and any(f" {f} " in f" {v.content_fold} " for f in forms):
+        if self.kind in ("listing", "review") and rx.search(v.content_lower):
             return want, True
         return None, False
 
     # ------------------------------------------------------------ bounds
     def _price(self, c: Constraint) -> Check:
-        return self._bound(c, lambda s: [float(a or b) for a, b in C.PRICE_RX.findall(s.replace(",", ""))])
+        return self._bound(c, "price", lambda s: [float(a or b) for a, b in C.PRICE_RX.findall(s.replace(",", ""))])
 
     def _rating(self, c: Constraint) -> Check:
         if c.name == "star_rating":
-            get = lambda s: [float(a) if a else float(len(b)) for a, b in C.STARS_RX.findall(s)]  # noqa: E731
-        else:
-            get = lambda s: [float(a or b or d) for a, b, d in C.RATING_RX.findall(s)]  # noqa: E731
-        return self._bound(c, get)
+            return self._bound(c, "rating", lambda s: [float(a) if a else float(len(b)) for a, b in C.STARS_RX.findall(s)])
+        return self._bound(c, "rating", lambda s: [float(a or b or d) for a, b, d in C.RATING_RX.findall(s)])
 
-    def _bound(self, c: Constraint, numbers) -> Check:
-        kind = "price" if c.name == "max_price" or c.kind == "price" else "rating"
+    def _bound(self, c: Constraint, kind: str, numbers) -> Check:
         v = self.v
-        keyed = []
-        for x in v.param_values(C.URL_KEYS.get(c.name, F0)):
-            nums = [float(n) for n in re.findall(r"\d+(?:\.\d+)?", x)]
-            if nums:
-                keyed.append(max(nums) if kind == "price" else min(nums))
-        tiers = [keyed]
-        if self.searched:
-            word = "price" if kind == "price" else ("star" if c.name == "star_rating" else "rat|score|review")
-            tiers.append([to_number(ln.value) for ln in v.valued_lines if re.search(word, ln.name, re.I)
-                          and to_number(ln.value) is not None])
-            tiers.append([n for ln in v.on_lines for n in numbers(ln.name)])
-            if kind == "price":
-                tiers.append([n for raw in v.lines if re.search(r"up to|under|max|below|less than", raw, re.I)
-                              and "[button]" in raw for n in numbers(raw)])
-            if self.kind in ("listing", "review"):
-                tiers.append([n for ln in v.content_lines for n in numbers(ln.name)][:1])
-        for tier in tiers:
-            if tier:
-                hit = next((n for n in tier if matches(kind, c.value, n, c.name)), None)
-                got = hit if hit is not None else tier[0]
+
+        def keyed():
+            out = []
+            for x in v.param_values(C.URL_KEYS.get(c.name, F0)):
+                nums = [float(n) for n in re.findall(r"\d+(?:\.\d+)?", x)]
+                if nums:
+                    out.append(max(nums) if kind == "price" else min(nums))
+            return out
+
+        word = re.compile("price|budget" if kind == "price" else ("star" if c.name == "star_rating" else
+                                                                   "rat|score|review"), re.I)
+
+        def widgets():
+            if not self.searched:
+                return []
+            return [n for ln in v.valued_lines if word.search(ln.name) for n in [to_number(ln.value)] if n is not None]
+
+        def on():
+            return [n for ln in v.on_lines if kind == "price" or word.search(ln.raw) or c.name == "min_rating"
+                    for n in numbers(ln.name)] if self.searched else []
+
+        def chips():
+            if kind != "price" or not self.searched:
+                return []
+            return [n for b in v.buttons_with(_UPTO_WORDS) for n in numbers(b)]
+
+        def own():
+            if self.kind not in ("listing", "review"):
+                return []
+            return [n for n in numbers(v.content)][:1]
+
+        for tier in (keyed, widgets, on, chips, own):
+            ns = tier()
+            if ns:
+                hit = next((n for n in ns if matches(kind, c.value, n, c.name)), None)
+                got = hit if hit is not None else ns[0]
                 return (int(got) if float(got).is_integer() else got), hit is not None
         return None, False
 
     def _text(self, c: Constraint) -> Check:
         f = fold(c.value)
-        ok = bool(f) and (f in self.v.url_fold or f in fold(self.v.tree))
+        ok = bool(f) and (f in fold(self.v.path + " " + " ".join(x for _, x in self.v.params)) or f in fold(self.v.tree))
         return (c.value if ok else None), ok
 
 
-F0: frozenset[str] = frozenset()
-
-
-def _NAMES_OF(task: Task) -> set[str]:
-    return {c.name for c in task.constraints}
+_RANGE = re.compile(r"^\s*(?:[–—-]|to|until|→|-&gt;)\s*$", re.I)
+_TOKENS = re.compile(r"[,;|\s]+")
+_CHIP_WORDS = ("remove", "clear", "×", "✕", "✖")
+_UPTO_WORDS = ("up to", "under", "max", "below", "less than")
+_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
 
 
 def _same(m: DateMention, iso: str) -> bool:
@@ -378,27 +404,20 @@ def _same(m: DateMention, iso: str) -> bool:
 
 
 def _labelled(text: str, labels, rivals) -> bool:
-    """The label text names this slot (its last label word is ours, not a rival's)."""
-    best, best_rival = -1, -1
+    """The label text names this slot: its last label word is ours, not a rival's."""
     padded = f" {text} "
-    for lab in labels:
-        i = padded.rfind(f" {lab} ") if " " not in lab else padded.rfind(lab)
-        best = max(best, i)
-    for lab in rivals:
-        if lab in labels:
-            continue
-        i = padded.rfind(f" {lab} ") if " " not in lab else padded.rfind(lab)
-        best_rival = max(best_rival, i)
-    return best >= 0 and best > best_rival
+    best = max((padded.rfind(f" {lab} ") for lab in labels), default=-1)
+    rival = max((padded.rfind(f" {lab} ") for lab in rivals), default=-1)
+    return best >= 0 and best > rival
 
 
-def _endpoint_slot(label: str, line: str, pos: int) -> str | None:
-    if re.search(r"\b(?:from|origin|leaving|departing|depart)\b", label[-30:]):
+def _endpoint_slot(before: str, after: str, _pos: int) -> str | None:
+    tail = before[-30:]
+    if re.search(r"\b(?:from|origin|leaving|departing|depart|departure)\b", tail):
         return "origin"
-    if re.search(r"\b(?:to|destination|going|arriving|arrive)\b", label[-30:]):
+    if re.search(r"\b(?:to|destination|going|arriving|arrive|arrival)\b", tail) or re.search(r"(?:→|->)\s*$", before):
         return "destination"
-    after = line[pos:]
-    if re.search(r"^\s*\S[^→]*?(?:→| to | )", after) and re.search(r"→|\bto\b", after[:60]):
+    if re.search(r"^\S[\w\s]{0,40}?\s(?:to|→)\s", after + " ") or "→" in after[:60]:
         return "origin"
     return None
 
@@ -410,15 +429,30 @@ def _count_value(x: str) -> int | None:
 
 
 @lru_cache(maxsize=64)
-def _count_rx(nouns: tuple[str, ...]) -> re.Pattern:
-    words = "|".join(sorted(_WORDS, key=len, reverse=True))
+def _count_rx(nouns: tuple[str, ...], digits_only: bool = False) -> re.Pattern:
     n = "|".join(sorted(nouns, key=len, reverse=True))
-    return re.compile(rf"\b(?:(\d+)|({words}))\s(?:{n})\b")
+    num = r"(\d+)" if digits_only else r"(?<![\d.])(?:(\d+)|(" + "|".join(_WORDS) + r"))"
+    return re.compile(rf"{num}\s?(?:{n})\b")
 
 
-_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
+@lru_cache(maxsize=64)
+def _noun_rx(nouns: tuple[str, ...]) -> re.Pattern:
+    return re.compile(r"\b(?:" + "|".join(sorted(nouns, key=len, reverse=True)) + r")\b")
 
 
-def _names_it(folded: str, names) -> bool:
-    padded = f" {folded} "
-    return any(f" {n} " in padded for n in names)
+@lru_cache(maxsize=64)
+def _names_rx(names: tuple[str, ...]) -> re.Pattern:
+    alts = [r"[\W_]*".join(re.escape(w) for w in n.split()) for n in sorted(names, key=len, reverse=True)]
+    return re.compile(r"(?<![a-z])(?:" + "|".join(alts) + r")(?![a-z])")
+
+
+@lru_cache(maxsize=64)
+def _amenity_keys(name: str, names: tuple[str, ...]) -> frozenset[str]:
+    return frozenset(re.sub(r"[^a-z0-9]", "", n) for n in (*names, name))
+
+
+@lru_cache(maxsize=256)
+def _category_rx(want: str) -> re.Pattern:
+    forms = {want} | {fold(s) for k, vs in CATEGORY_SYNONYMS.items() if fold(k) == want for s in vs}
+    alts = [r"[\W_]*".join(re.escape(w) for w in f.split()) for f in sorted(forms, key=len, reverse=True)]
+    return re.compile(r"(?<![a-z])(?:" + "|".join(alts) + r")(?![a-z])")

@@ -91,6 +91,7 @@ LISTING_PATH = re.compile(r"(?:^|/)(?:hotel|hotels|property|listing|listings|roo
                           r"[\w.-]*\d[\w.-]*(?:/|\.html|$)", re.I)
 REVIEW_PATH = re.compile(r"(?:^|/)(?:book|booking|checkout|reserve|reservation|review|payment|confirm|details)(?:/|$)",
                          re.I)
+BOTCHECK_PATH = re.compile(r"(?:^|/)(?:security|captcha|verify|challenge|botcheck)(?:/|$)", re.I)
 PRICE_RX = re.compile(r"(?:[$€£]|usd|eur|gbp)\s?(\d[\d,]*(?:\.\d+)?)|(\d[\d,]*(?:\.\d+)?)\s?(?:[$€£]|usd|eur)", re.I)
 RATING_RX = re.compile(r"(\d{1,2}(?:\.\d)?)\s?(?:/\s?10|out of 10)|(?:rated|rating|score)\s*:?\s*(\d{1,2}(?:\.\d)?)"
                        r"|(\d(?:\.\d)?)\s?\+", re.I)
