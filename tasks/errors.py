@@ -24,7 +24,7 @@ class TaskFileError(TaskError):
         self.file, self.line, self.field, self.problem = file, line, field, problem
         where = file if line is None else f"{file}:{line}"
         what = f" field '{field}'" if field else ""
-        super().__init__(f"{where}:{what} {problem}".replace(": ", ": ", 1))
+        super().__init__(f"{where}:{what} {problem}")
 
 
 class UnknownTaskSet(TaskError):

@@ -13,6 +13,7 @@ since tasks on the real web sometimes cannot be done either.
 from __future__ import annotations
 
 import datetime as dt
+import hashlib
 import math
 import random
 from collections.abc import Callable
@@ -106,13 +107,15 @@ def generate(n: int, seed: int = 0, today: dt.date | None = None, sites: str | l
             bad = make_infeasible(inv, d)
             if bad is not None:
                 d, feasible = bad, False
-        t = to_task(d, f"gen-{seed}-{len(out):06d}", difficulty_of(len(d.values)), "generated", port, rng, feasible)
+        t = to_task(d, "", difficulty_of(len(d.values)), "generated", port, rng, feasible)
         text, key = normalise(t.intent), constraint_key(t.constraints)
         if text in texts or key in keys:
             continue
         texts.add(text)
         keys.add(key)
-        out.append(t)
+        # the index keeps ids readable; the hash keeps sets drawn for another day from reusing an id
+        digest = hashlib.sha256(t.model_dump_json().encode()).hexdigest()[:6]
+        out.append(t.model_copy(update={"task_id": f"gen-{seed}-{len(out):06d}-{digest}"}))
         if progress:
             progress(1)
     return out
