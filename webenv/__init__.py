@@ -1,4 +1,12 @@
-"""The browser environment: one Chromium per process, one fresh context per episode, the accessibility-tree observation, the action grammar and its execution, and URL safety."""
+"""The browser environment: one Chromium per process, one fresh context per episode, the accessibility-tree
+observation, the action grammar and its execution, and URL safety.
+
+    async with Browser.launch(host_map={"staylane.test": "127.0.0.1"}) as browser:
+        session = await browser.new_session(url, policy=UrlPolicy.offline(["*.test"]))
+        obs = await session.observe()
+        obs = await session.step(parse_action("click [12]"))
+        await session.close()
+"""
 
 from webenv.actions import (
     Action,
@@ -15,10 +23,18 @@ from webenv.actions import (
     Type,
     parse_action,
 )
+from webenv.browser import Browser, find_chromium
+from webenv.errors import ActionError, BrowserCrashed, UrlRefused, WebEnvError
+from webenv.observation import Observation
+from webenv.session import Session
+from webenv.urlpolicy import UrlPolicy
 
 __all__ = [
     "Action",
+    "ActionError",
     "ActionParseError",
+    "Browser",
+    "BrowserCrashed",
     "Click",
     "CloseTab",
     "GoBack",
@@ -26,8 +42,14 @@ __all__ = [
     "Goto",
     "Hover",
     "NewTab",
+    "Observation",
+    "Session",
     "Stop",
     "TabFocus",
     "Type",
+    "UrlPolicy",
+    "UrlRefused",
+    "WebEnvError",
+    "find_chromium",
     "parse_action",
 ]

@@ -1,0 +1,186 @@
+"""One Chromium process, many sessions: `Browser.launch()` and `Browser.new_session()`.
+
+Why one process: a browser per episode costs a second of start-up and a few
+hundred MiB; a BrowserContext costs a few ms and isolates cookies and storage
+just as well. `host_map` becomes Chromium's --host-resolver-rules, so the
+offline sites keep their own origins while being served from 127.0.0.1.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+from collections.abc import Generator
+from typing import Any
+
+from webenv.errors import BrowserCrashed, UrlRefused, ActionError
+from webenv.session import DEFAULT_MAX_TREE_CHARS, Session
+from webenv.urlpolicy import UrlPolicy
+
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+                  "--disable-sync", "--no-first-run", "--disable-dev-shm-usage"]
+
+
+def find_chromium() -> str | None:
+    """$ROLLWRIGHT_CHROMIUM, else /usr/bin/chromium, else None (Playwright's own browser)."""
+    env = os.environ.get("ROLLWRIGHT_CHROMIUM")
+    if env:
+        if not os.access(env, os.X_OK):
+            raise FileNotFoundError(f"ROLLWRIGHT_CHROMIUM={env} is not an executable")
+        return env
+    return "/usr/bin/chromium" if os.access("/usr/bin/chromium", os.X_OK) else None
+
+
+def _browser_pids() -> set[int]:
+    """Top-level Chromium processes below this Python process (the Playwright driver's children)."""
+    import psutil
+
+    out = set()
+    for p in psutil.Process().children(recursive=True):
+        try:
+            if "chrom" in p.name() and "chrom" not in p.parent().name():
+                out.add(p.pid)
+        except psutil.Error:
+            continue
+    return out
+
+
+class Browser:
+    """Use as `async with Browser.launch(...) as browser:` (or `browser = await Browser.launch(...)`)."""
+
+    def __init__(self, *, headless: bool = True, viewport: tuple[int, int] = (1280, 720),
+                 host_map: dict[str, str] | None = None, executable_path: str | None = None,
+                 extra_args: list[str] | None = None) -> None:
+        self.headless = headless
+        self.viewport = viewport
+        self.host_map = dict(host_map or {})
+        self.executable_path = executable_path
+        self.extra_args = list(extra_args or [])
+        self._pw: Any = None
+        self._browser: Any = None
+        self._sessions: set[Session] = set()
+        self._dead = False
+        self._pid: int | None = None
+
+    @classmethod
+    def launch(cls, **kwargs: Any) -> Browser:
+        """A browser to start with `async with` or `await` (kwargs: headless, viewport, host_map,
+        executable_path, extra_args)."""
+        return cls(**kwargs)
+
+    def __await__(self) -> Generator[Any, None, Browser]:
+        return self.start().__await__()
+
+    async def __aenter__(self) -> Browser:
+        return await self.start()
+
+    async def __aexit__(self, *exc: object) -> None:
+        await self.close()
+
+    def args(self) -> list[str]:
+        args = CHROMIUM_FLAGS + self.extra_args
+        if self.host_map:
+            rules = ", ".join(f"MAP {h} {ip}" for h, ip in self.host_map.items())
+            args.append(f"--host-resolver-rules={rules}")
+        return args
+
+    async def start(self) -> Browser:
+        if self._browser is not None:
+            return self
+        from playwright.async_api import async_playwright  # heavy: only when a browser starts
+
+        exe = self.executable_path or find_chromium()
+        self._pw = await async_playwright().start()
+        before = _browser_pids()
+        try:
+            self._browser = await self._pw.chromium.launch(executable_path=exe, headless=self.headless,
+                                                           args=self.args())
+        except Exception:
+            await self._pw.stop()
+            self._pw = None
+            raise
+        self._dead = False
+        new = _browser_pids() - before
+        self._pid = min(new) if len(new) == 1 else None
+        self._browser.on("disconnected", self._on_disconnected)
+        return self
+
+    def _on_disconnected(self, _b: Any = None) -> None:
+        self._dead = True
+
+    @property
+    def alive(self) -> bool:
+        return self._browser is not None and not self._dead and self._browser.is_connected()
+
+    @property
+    def pid(self) -> int | None:
+        """The browser process id (memory accounting, tests that kill it), if known."""
+        return self._pid
+
+    async def new_session(self, url: str = "about:blank", *, policy: UrlPolicy | None = None,
+                          extra_headers: dict[str, str] | None = None, step_timeout_s: float = 15.0,
+                          observe_timeout_s: float = 10.0, settle_timeout_s: float = 3.0,
+                          action_timeout_s: float = 3.0, max_tree_chars: int = DEFAULT_MAX_TREE_CHARS,
+                          clickables: bool = True) -> Session:
+        """A fresh context with one tab at `url`. Raises UrlRefused if the policy refuses `url`,
+        BrowserCrashed if the browser is gone. A start page that fails to load is reported as
+        the first observation's error."""
+        if not self.alive:
+            raise BrowserCrashed("the browser process is gone; call restart()")
+        policy = policy or UrlPolicy()
+        reason = policy.check(url)
+        if reason:
+            raise UrlRefused(f"{url[:200]}: {reason}")
+        try:
+            context = await self._browser.new_context(
+                viewport={"width": self.viewport[0], "height": self.viewport[1]}, accept_downloads=False,
+                service_workers="block", extra_http_headers=dict(extra_headers) if extra_headers else None)
+        except Exception as e:
+            if not self.alive:
+                raise BrowserCrashed("the browser process is gone") from e
+            raise
+        session = Session(self, context, policy, step_timeout_s=step_timeout_s,
+                          observe_timeout_s=observe_timeout_s, settle_timeout_s=settle_timeout_s,
+                          action_timeout_s=action_timeout_s, max_tree_chars=max_tree_chars, clickables=clickables)
+        await context.route("**/*", session._route)
+        self._sessions.add(session)
+        try:
+            await session._open(url)
+        except ActionError as e:
+            session._pending_error = str(e)
+        except Exception as e:
+            await session.close()
+            if not self.alive:
+                raise BrowserCrashed("the browser process is gone") from e
+            raise
+        return session
+
+    def _forget(self, session: Session) -> None:
+        self._sessions.discard(session)
+
+    @property
+    def sessions(self) -> list[Session]:
+        return list(self._sessions)
+
+    async def close(self) -> None:
+        for s in list(self._sessions):
+            await s.close()
+        if self._browser is not None:
+            try:
+                await asyncio.wait_for(self._browser.close(), 15.0)
+            except Exception:
+                pass
+        if self._pw is not None:
+            try:
+                await self._pw.stop()
+            except Exception:
+                pass
+        self._browser = self._pw = None
+
+    async def restart(self) -> Browser:
+        """Close whatever is left of this browser and start a new one (its sessions become unusable)."""
+        for s in list(self._sessions):
+            s.closed = True
+        self._sessions.clear()
+        await self.close()
+        return await self.start()

@@ -1,0 +1,189 @@
+"""Carry out element actions: resolve an id to its element, then click, type or hover.
+
+An id is a backend DOM node id (with an OOPIF session prefix). To act through
+Playwright's actionability checks we need a Playwright handle, so the element
+is tagged with a one-off attribute over CDP (`DOM.resolveNode` +
+`Runtime.callFunctionOn`, which also reports what kind of element it is), found
+by that attribute in the page's frames, and untagged afterwards. A click that
+fails the actionability checks (covered, animating) falls back to a mouse click
+at the element's centre. Agent mistakes raise ActionError with a message meant
+for the agent.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import re
+import uuid
+from datetime import datetime
+from typing import Any
+
+from webenv.errors import ActionError
+from webenv.frames import PageReader
+
+_ATTR = "data-rw-act"
+_TAG_JS = """function(attr, tag) {
+  let el = this.nodeType === 1 ? this : this.parentElement;
+  if (!el) return null;
+  if (el.tagName === 'LABEL' && el.control) el = el.control;
+  el.setAttribute(attr, tag);
+  const t = (el.getAttribute('type') || '').toLowerCase();
+  const sel = el.tagName === 'OPTION' ? el.closest('select') : null;
+  if (sel) sel.setAttribute(attr + '-select', tag);
+  return {tag: el.tagName, type: t, editable: !!el.isContentEditable, disabled: !!el.disabled,
+          readonly: !!el.readOnly, autocomplete: (el.getAttribute('autocomplete') || '').toLowerCase(),
+          in_select: !!sel,
+          options: el.tagName === 'SELECT' ? Array.from(el.options).map(o => [o.label, o.value]) : null};
+}"""
+_NOT_TEXT = {"button", "checkbox", "radio", "submit", "reset", "file", "image", "hidden", "color", "range"}
+_DATE_TYPES = {"date": "%Y-%m-%d", "datetime-local": "%Y-%m-%dT%H:%M", "month": "%Y-%m", "week": None, "time": "%H:%M"}
+_DATE_IN = ("%Y-%m-%d", "%m/%d/%Y", "%d.%m.%Y", "%B %d, %Y", "%b %d, %Y", "%d %B %Y", "%d %b %Y", "%Y/%m/%d",
+            "%Y-%m-%dT%H:%M", "%Y-%m-%d %H:%M", "%H:%M", "%I:%M %p", "%Y-%m")
+_ID_RE = re.compile(r"^((?:\d+\.)?)(\d+)$")
+
+
+class Target:
+    """A resolved element: its Playwright handle and what kind of element it is."""
+
+    def __init__(self, handle: Any, info: dict, tag: str, frame: Any) -> None:
+        self.handle, self.info, self.tag, self.frame = handle, info, tag, frame
+
+    async def release(self) -> None:
+        """Untag and drop the handle; bounded, since it also runs while a step is being cancelled."""
+        async def _do() -> None:
+            await self.handle.evaluate("(el, a) => { el.removeAttribute(a); }", _ATTR)
+            await self.handle.dispose()
+
+        try:
+            await asyncio.wait_for(_do(), 1.0)
+        except (Exception, asyncio.TimeoutError):
+            pass
+
+
+async def resolve(reader: PageReader, ident: str) -> Target:
+    """Map an observation id to a live element of the page, or raise ActionError."""
+    m = _ID_RE.match(ident)
+    if not m:
+        raise ActionError(f"[{ident}] is not an element id of this page")
+    key, bid = m.group(1), int(m.group(2))
+    s = reader.session(key) if key else await reader.main_session()
+    if s is None:
+        raise ActionError(f"element [{ident}] is not on the page any more (its frame is gone)")
+    try:
+        obj = await s.send("DOM.resolveNode", {"backendNodeId": bid})
+        tag = uuid.uuid4().hex[:12]
+        res = await s.send("Runtime.callFunctionOn", {
+            "objectId": obj["object"]["objectId"], "functionDeclaration": _TAG_JS,
+            "arguments": [{"value": _ATTR}, {"value": tag}], "returnByValue": True})
+        await s.send("Runtime.releaseObject", {"objectId": obj["object"]["objectId"]})
+    except Exception:
+        raise ActionError(f"no element [{ident}] on this page (ids change when the page changes; "
+                          f"use an id from the latest observation)") from None
+    info = (res.get("result") or {}).get("value")
+    if not info:
+        raise ActionError(f"element [{ident}] cannot be acted on")
+    for frame in reader.page.frames:
+        try:
+            h = await frame.query_selector(f"[{_ATTR}='{tag}']")
+        except Exception:
+            continue
+        if h is not None:
+            return Target(h, info, tag, frame)
+    raise ActionError(f"element [{ident}] could not be reached (its frame is not accessible)")
+
+
+async def click(target: Target, page: Any, timeout_s: float) -> None:
+    if target.info["tag"] == "OPTION" and target.info["in_select"]:
+        sel = await target.frame.query_selector(f"[{_ATTR}-select='{target.tag}']")
+        if sel is not None:
+            value = await target.handle.evaluate("o => o.value")
+            await sel.select_option(value=value)
+            await sel.evaluate(f"(s, a) => s.removeAttribute(a)", _ATTR + "-select")
+            return
+    try:
+        await target.handle.click(timeout=timeout_s * 1000)
+        return
+    except Exception as first:
+        box = await _box(target)
+        if box is None:
+            raise ActionError(f"element is not visible or not clickable ({_first_line(first)})") from None
+    await page.mouse.click(box[0], box[1])
+
+
+async def hover(target: Target, page: Any, timeout_s: float) -> None:
+    try:
+        await target.handle.hover(timeout=timeout_s * 1000)
+        return
+    except Exception as first:
+        box = await _box(target)
+        if box is None:
+            raise ActionError(f"element is not visible ({_first_line(first)})") from None
+    await page.mouse.move(box[0], box[1])
+
+
+async def type_text(target: Target, page: Any, text: str, enter: bool, timeout_s: float) -> None:
+    info = target.info
+    kind, tag = info["type"], info["tag"]
+    if kind == "password" or info["autocomplete"] in ("current-password", "new-password"):
+        raise ActionError("typing into password fields is refused (episodes never use credentials)")
+    if info["disabled"] or info["readonly"]:
+        raise ActionError("the element is disabled or read-only")
+    if tag == "SELECT":
+        await _select(target, text)
+        return
+    if tag == "INPUT" and kind in _DATE_TYPES:
+        await target.handle.fill(_as_date(text, kind), timeout=timeout_s * 1000)
+    elif tag == "TEXTAREA" or (tag == "INPUT" and kind not in _NOT_TEXT) or info["editable"]:
+        await target.handle.fill("", timeout=timeout_s * 1000)
+        await page.keyboard.type(text)
+    else:
+        raise ActionError(f"the element ({tag.lower()}{' ' + kind if kind else ''}) is not editable; "
+                          f"type into a textbox, combobox or select")
+    if enter:
+        await page.keyboard.press("Enter")
+
+
+async def _select(target: Target, text: str) -> None:
+    options = target.info["options"] or []
+    want = " ".join(text.split()).casefold()
+    norm = [(" ".join(label.split()).casefold(), value.casefold()) for label, value in options]
+    index = next((i for i, (lab, val) in enumerate(norm) if want in (lab, val)), None)
+    if index is None:
+        hits = [i for i, (lab, _) in enumerate(norm) if lab.startswith(want) or want in lab]
+        index = hits[0] if len(hits) == 1 else None
+    if index is None:
+        shown = ", ".join(label for label, _ in options[:20])
+        raise ActionError(f"no option matching {text!r}; options: {shown}")
+    await target.handle.select_option(index=index)
+
+
+def _as_date(text: str, kind: str) -> str:
+    out_fmt = _DATE_TYPES.get(kind)
+    t = " ".join(text.split())
+    if out_fmt is None:
+        return t
+    for fmt in _DATE_IN:
+        try:
+            return datetime.strptime(t, fmt).strftime(out_fmt)
+        except ValueError:
+            continue
+    raise ActionError(f"{text!r} is not a {kind} this field accepts (e.g. "
+                      f"{datetime(2027, 1, 8, 14, 30).strftime(out_fmt)})")
+
+
+async def _box(target: Target) -> tuple[float, float] | None:
+    try:
+        await target.handle.scroll_into_view_if_needed(timeout=1000)
+    except Exception:
+        pass
+    try:
+        b = await target.handle.bounding_box()
+    except Exception:
+        return None
+    if not b or b["width"] <= 0 or b["height"] <= 0:
+        return None
+    return b["x"] + b["width"] / 2, b["y"] + b["height"] / 2
+
+
+def _first_line(exc: BaseException) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]

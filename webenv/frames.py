@@ -1,0 +1,145 @@
+"""Read the accessibility tree of a whole page: every frame, out-of-process iframes included.
+
+One CDP session per page (kept for the page's life, never re-attached per call)
+plus one per out-of-process iframe (Playwright attaches those on request). Per
+session: `Page.getFrameTree`, then concurrently one `getFullAXTree(frameId)` per
+frame, `DOM.getFrameOwner` for frames not yet placed, and one
+`DOMSnapshot.captureSnapshot` for the elements the page makes clickable.
+Ids carry the session's key (`""` for the page itself, `"2."` for an OOPIF),
+and `target(id)` maps an id back to (CDP session, backend node id) for actions.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Any
+
+from webenv.axtree import FrameAX, clickable_from_snapshot, render
+
+_SNAPSHOT_ARGS = {"computedStyles": ["cursor"]}
+
+
+def _walk(tree: dict, parent: str | None = None):
+    fr = tree["frame"]
+    yield fr["id"], fr.get("parentId", parent)
+    for c in tree.get("childFrames", ()):
+        yield from _walk(c, fr["id"])
+
+
+class PageReader:
+    """Tree text for one Playwright page; holds its CDP sessions."""
+
+    def __init__(self, page: Any) -> None:
+        self.page = page
+        self._sessions: dict[str, Any] = {}  # key -> CDP session
+        self._oopif_frames: dict[Any, str] = {}  # playwright Frame -> key
+        self._owners: dict[str, tuple[str, int]] = {}  # frame id -> (owner key, owner backend id)
+        self._next_key = 2
+        self.frame_count = 0
+
+    async def main_session(self) -> Any:
+        if "" not in self._sessions:
+            self._sessions[""] = await self.page.context.new_cdp_session(self.page)
+        return self._sessions[""]
+
+    def session(self, key: str) -> Any | None:
+        return self._sessions.get(key)
+
+    async def _discover_oopifs(self, known: int) -> None:
+        frames = self.page.frames
+        if len(frames) <= known:
+            return
+        main = self.page.main_frame
+        for fr in frames:
+            if fr is main or fr in self._oopif_frames or fr.is_detached():
+                continue
+            try:
+                s = await self.page.context.new_cdp_session(fr)
+            except Exception:  # a same-process frame: it has no session of its own
+                continue
+            key = f"{self._next_key}."
+            self._next_key += 1
+            self._sessions[key] = s
+            self._oopif_frames[fr] = key
+
+    def _forget_dead(self) -> None:
+        for fr, key in list(self._oopif_frames.items()):
+            if fr.is_detached():
+                del self._oopif_frames[fr]
+                self._sessions.pop(key, None)
+
+    async def _read_session(self, key: str, s: Any, clickables: bool) -> list[tuple[str, str | None, FrameAX]]:
+        tree = await s.send("Page.getFrameTree")
+        ids = list(_walk(tree["frameTree"]))
+        calls = [s.send("Accessibility.getFullAXTree", {"frameId": fid}) for fid, _ in ids]
+        if clickables:
+            calls.append(s.send("DOMSnapshot.captureSnapshot", _SNAPSHOT_ARGS))
+        results = await asyncio.gather(*calls, return_exceptions=True)
+        clickable: set[int] = set()
+        if clickables and not isinstance(results[-1], BaseException):
+            clickable = clickable_from_snapshot(results[-1])
+        out = []
+        for (fid, parent), ax in zip(ids, results):
+            if isinstance(ax, BaseException):
+                if fid == ids[0][0]:
+                    raise ax
+                continue  # a child frame that went away mid-read
+            out.append((fid, parent, FrameAX(key, fid, ax.get("nodes", []), clickable)))
+        return out
+
+    async def _owner(self, fid: str, parent: str, holder: dict[str, str]) -> None:
+        """Find (and cache) the iframe element holding frame `fid`, in the session holding its parent."""
+        key = holder.get(parent)
+        s = self._sessions.get(key) if key is not None else None
+        if s is None:
+            return
+        try:
+            res = await s.send("DOM.getFrameOwner", {"frameId": fid})
+            self._owners[fid] = (key, res["backendNodeId"])
+        except Exception:
+            pass
+
+    async def read(self, *, max_chars: int, clickables: bool = True) -> tuple[str, bool, int]:
+        """(tree text, truncated, line count) of the whole page."""
+        await self.main_session()
+        self._forget_dead()
+        for attempt in range(2):
+            per = await asyncio.gather(*(self._read_session(k, s, clickables) for k, s in list(self._sessions.items())),
+                                       return_exceptions=True)
+            if isinstance(per[0], BaseException):
+                raise per[0]
+            known = sum(len(p) for p in per if not isinstance(p, BaseException))
+            if attempt or len(self.page.frames) <= known:
+                break
+            before = len(self._sessions)
+            await self._discover_oopifs(known)
+            if len(self._sessions) == before:
+                break
+        entries = [e for p in per if not isinstance(p, BaseException) for e in p]
+        for k, p in zip(list(self._sessions), per):
+            if isinstance(p, BaseException) and k:
+                self._sessions.pop(k, None)
+        holder = {fid: fx.key for fid, _, fx in entries}
+        missing = [(fid, parent) for fid, parent, _ in entries if parent and fid not in self._owners]
+        if missing:
+            await asyncio.gather(*(self._owner(fid, parent, holder) for fid, parent in missing))
+        frames: list[FrameAX] = []
+        for fid, parent, fx in entries:
+            if parent is None and fx.key == "":
+                frames.insert(0, fx)
+                continue
+            owner = self._owners.get(fid)
+            if owner is None:
+                continue
+            fx.owner_key, fx.owner_bid = owner
+            frames.append(fx)
+        self.frame_count = len(frames)
+        return render(frames, max_chars)
+
+    async def detach(self) -> None:
+        for s in self._sessions.values():
+            try:
+                await s.detach()
+            except Exception:
+                pass
+        self._sessions.clear()

@@ -1,0 +1,279 @@
+"""One episode's browser: a fresh BrowserContext, its tabs, observe() and step().
+
+Why a context per episode: no cookies, storage or cache leak from one episode
+into the next. The context's route handler applies the UrlPolicy to every
+request the page makes (navigations, iframes, subresources, popups), so a page
+cannot take the agent where `goto` may not. Every observe and step runs under
+a deadline; agent mistakes come back as `action_error`, page trouble as
+`error`, and only a dead renderer or browser raises (BrowserCrashed).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import time
+import uuid
+from typing import Any
+
+from rollwright.schema import Tab
+from webenv import actions as A
+from webenv import execute
+from webenv.errors import ActionError, BrowserCrashed
+from webenv.frames import PageReader
+from webenv.observation import Observation
+from webenv.urlpolicy import UrlPolicy
+from webenv.watch import PageWatch
+
+DEFAULT_MAX_TREE_CHARS = 200_000
+
+
+class Session:
+    """A browsing episode. Create with `Browser.new_session`; `session.id` is a uuid4 hex."""
+
+    def __init__(self, browser: Any, context: Any, policy: UrlPolicy, *, step_timeout_s: float,
+                 observe_timeout_s: float, settle_timeout_s: float, action_timeout_s: float,
+                 max_tree_chars: int, clickables: bool) -> None:
+        self.id = uuid.uuid4().hex
+        self.browser = browser
+        self.context = context
+        self.policy = policy
+        self.step_timeout_s = step_timeout_s
+        self.observe_timeout_s = observe_timeout_s
+        self.settle_timeout_s = settle_timeout_s
+        self.action_timeout_s = action_timeout_s
+        self.max_tree_chars = max_tree_chars
+        self.clickables = clickables
+        self.done = False
+        self.answer: str | None = None
+        self.closed = False
+        self.pages: list[Any] = []
+        self.active: Any = None
+        self._watch: dict[Any, PageWatch] = {}
+        self._reader: dict[Any, PageReader] = {}
+        self._pending_error: str | None = None
+        context.on("page", self._on_page)
+
+    # ----- set-up -------------------------------------------------------------------------------
+    async def _route(self, route: Any) -> None:
+        req = route.request
+        reason = self.policy.check(req.url)
+        if reason is None:
+            try:
+                await route.continue_()
+            except Exception:
+                pass
+            return
+        try:
+            nav = req.is_navigation_request()
+            if nav and req.frame.parent_frame is None:
+                w = self._watch.get(req.frame.page)
+                if w is not None:
+                    w.refused.append(f"navigation to {req.url[:200]} refused: {reason}")
+            await route.abort("aborted" if nav else "blockedbyclient")
+        except Exception:
+            pass
+
+    def _on_page(self, page: Any) -> None:
+        if page in self._watch:
+            return
+        self._watch[page] = PageWatch(page)
+        self._reader[page] = PageReader(page)
+        self.pages.append(page)
+        self.active = page  # a tab the site opens (target=_blank, window.open) comes to the front
+        page.on("close", self._on_close)
+
+    def _on_close(self, page: Any) -> None:
+        if page in self.pages:
+            self.pages.remove(page)
+        if self.active is page:
+            self.active = self.pages[-1] if self.pages else None
+
+    async def _open(self, url: str) -> None:
+        page = await self.context.new_page()
+        self._on_page(page)
+        if url and url != "about:blank":
+            await self._navigate(page, url)
+
+    async def _navigate(self, page: Any, url: str) -> None:
+        try:
+            await page.goto(url, wait_until="commit", timeout=self.step_timeout_s * 1000)
+        except Exception as e:
+            if self._watch[page].crashed:
+                raise
+            refused = self._watch[page].take_refused()
+            raise ActionError(refused[0] if refused else f"could not load {url[:200]}: {execute._first_line(e)}") from None
+        await self._watch[page].settle(self.settle_timeout_s)
+
+    # ----- liveness -----------------------------------------------------------------------------
+    def _check_alive(self) -> None:
+        if self.closed:
+            raise BrowserCrashed("the session is closed")
+        if not self.browser.alive:
+            raise BrowserCrashed("the browser process is gone")
+        if self.active is not None and self._watch[self.active].crashed:
+            raise BrowserCrashed("the page's renderer crashed")
+
+    async def _ensure_tab(self) -> Any:
+        if self.active is None or self.active.is_closed():
+            await self._open("about:blank")
+        return self.active
+
+    # ----- observe ------------------------------------------------------------------------------
+    async def observe(self, screenshot: str | None = None, quality: int = 80, *,
+                      max_chars: int | None = None) -> Observation:
+        """Look at the active tab: url, tabs, tree text, optional screenshot ("png" or "jpeg")."""
+        self._check_alive()
+        if screenshot is True:
+            screenshot = "png"
+        try:
+            obs = await asyncio.wait_for(self._observe(screenshot, quality, max_chars), self.observe_timeout_s)
+        except asyncio.TimeoutError:
+            self._check_alive()
+            page = self.active
+            obs = Observation(url=page.url if page else "", title="", tabs=self._tabs_quick(),
+                              error=f"the page did not respond within {self.observe_timeout_s:g} s")
+        except BrowserCrashed:
+            raise
+        except Exception as e:
+            self._check_alive()
+            if self.active is not None and self._watch[self.active].crashed:
+                raise BrowserCrashed("the page's renderer crashed") from e
+            obs = Observation(url=self.active.url if self.active else "", title="", tabs=self._tabs_quick(),
+                              error=f"could not read the page: {execute._first_line(e)}")
+        if self._pending_error:
+            obs.error = "; ".join(x for x in (self._pending_error, obs.error) if x)
+            self._pending_error = None
+        return obs
+
+    async def _observe(self, screenshot: str | None, quality: int, max_chars: int | None) -> Observation:
+        page = await self._ensure_tab()
+        watch = self._watch[page]
+        await watch.settle(min(self.settle_timeout_s, self.observe_timeout_s / 2))
+        refused = watch.take_refused() + [f"download refused: {u[:200]}" for u in watch.take_downloads()]
+        if refused:  # the page went somewhere refused on its own, between steps
+            self._pending_error = "; ".join(x for x in (self._pending_error, *refused) if x)
+        text, truncated, _ = await self._reader[page].read(max_chars=max_chars or self.max_tree_chars,
+                                                           clickables=self.clickables)
+        shot = None
+        if screenshot:
+            kind = "jpeg" if screenshot in ("jpeg", "jpg") else "png"
+            kw = {"quality": int(quality)} if kind == "jpeg" else {}
+            shot = await page.screenshot(type=kind, **kw)
+        title = await page.title()
+        return Observation(url=page.url, title=title, tabs=await self._tabs(), axtree=text, screenshot=shot,
+                           truncated=truncated)
+
+    async def _tabs(self) -> list[Tab]:
+        titles = await asyncio.gather(*(p.title() for p in self.pages), return_exceptions=True)
+        return [Tab(title=t if isinstance(t, str) else "", url=p.url, active=p is self.active)
+                for p, t in zip(self.pages, titles)]
+
+    def _tabs_quick(self) -> list[Tab]:
+        return [Tab(title="", url=p.url, active=p is self.active) for p in self.pages]
+
+    # ----- step ---------------------------------------------------------------------------------
+    async def step(self, action: A.Action, *, screenshot: str | None = None, quality: int = 80) -> Observation:
+        """Do one action and return the next observation (with action_error if the action could not be done)."""
+        self._check_alive()
+        action_error: str | None = None
+        page_error: str | None = None
+        if self.done:
+            action_error = "the episode has ended (stop was called)"
+        else:
+            try:
+                await asyncio.wait_for(self._act(action), self.step_timeout_s)
+            except ActionError as e:
+                action_error = str(e)
+            except asyncio.TimeoutError:
+                page_error = f"the action did not finish within {self.step_timeout_s:g} s"
+            except BrowserCrashed:
+                raise
+            except Exception as e:
+                self._check_alive()
+                action_error = f"{action} failed: {execute._first_line(e)}"
+        self._check_alive()
+        refused = []
+        if self.active is not None:
+            w = self._watch[self.active]
+            refused = w.take_refused() + [f"download refused: {u[:200]}" for u in w.take_downloads()]
+        obs = await self.observe(screenshot=screenshot, quality=quality)
+        if refused:
+            action_error = "; ".join([*([action_error] if action_error else []), *refused])
+        obs.action_error = action_error
+        if page_error:
+            obs.error = "; ".join(x for x in (page_error, obs.error) if x)
+        return obs
+
+    async def _act(self, action: A.Action) -> None:
+        if isinstance(action, A.Stop):
+            self.done, self.answer = True, action.answer
+            return
+        if isinstance(action, A.NewTab):
+            await self._open("about:blank")
+            return
+        if isinstance(action, A.TabFocus):
+            if not 0 <= action.index < len(self.pages):
+                raise ActionError(f"no tab {action.index}; tabs are numbered 0 to {len(self.pages) - 1}")
+            self.active = self.pages[action.index]
+            await self.active.bring_to_front()
+            return
+        if isinstance(action, A.CloseTab):
+            page = await self._ensure_tab()
+            await page.close()
+            self._on_close(page)
+            await self._ensure_tab()
+            await self.active.bring_to_front()
+            return
+        page = await self._ensure_tab()
+        watch = self._watch[page]
+        deadline = time.monotonic() + self.step_timeout_s
+        if isinstance(action, A.Goto):
+            reason = self.policy.check(action.url)
+            if reason:
+                raise ActionError(f"goto refused: {reason}")
+            await self._navigate(page, action.url)
+            return
+        if isinstance(action, (A.GoBack, A.GoForward)):
+            go = page.go_back if isinstance(action, A.GoBack) else page.go_forward
+            resp = await go(wait_until="commit", timeout=self.step_timeout_s * 1000)
+            if resp is None and isinstance(action, A.GoBack) and page.url in ("about:blank", ""):
+                raise ActionError("there is no previous page in this tab")
+        elif isinstance(action, (A.Click, A.Hover, A.Type)):
+            target = await execute.resolve(self._reader[page], action.id)
+            try:
+                if isinstance(action, A.Click):
+                    await execute.click(target, page, self.action_timeout_s)
+                elif isinstance(action, A.Hover):
+                    await execute.hover(target, page, self.action_timeout_s)
+                else:
+                    await execute.type_text(target, page, action.text, action.enter, self.action_timeout_s)
+            finally:
+                await target.release()
+        else:
+            raise ActionError(f"unsupported action {action!s}")
+        await _after_action(page)
+        await watch.settle(max(0.0, min(self.settle_timeout_s, deadline - time.monotonic())))
+
+    # ----- close --------------------------------------------------------------------------------
+    async def close(self) -> None:
+        """Close the context (all its tabs); safe to call twice, and on a crashed session."""
+        if self.closed:
+            return
+        self.closed = True
+        self.browser._forget(self)
+        try:
+            await asyncio.wait_for(self.context.close(), 10.0)
+        except Exception:
+            pass
+
+
+_SETTLE_JS = "() => new Promise(r => { requestAnimationFrame(() => r(1)); setTimeout(() => r(0), 50); })"
+
+
+async def _after_action(page: Any) -> None:
+    """Let the handlers the action triggered run (one animation frame), so navigations and
+    requests they start are seen by the watch before it waits for quiet."""
+    try:
+        await asyncio.wait_for(page.evaluate(_SETTLE_JS), 1.0)
+    except Exception:
+        pass  # the page navigated away or is busy; the settle wait that follows covers it

@@ -1,0 +1,98 @@
+"""Which URLs an agent's browser may load: the allow-list and the network-safety rules.
+
+Why here and not in the pages: agents browse pages we do not control, so every
+navigation and every request the page makes goes through `UrlPolicy.check`
+(route interception in the session), not only the agent's `goto`.
+
+Rules: http(s) only (about:blank aside); `file:` only when allow_file; hosts
+matched against `allow_hosts` (fnmatch patterns, empty = any public host);
+loopback, private, link-local (cloud metadata) and unspecified addresses and
+names like `localhost` refused unless the host is in `allow_private_hosts` or
+`allow_private` is set. No DNS lookups happen here: hosts of the offline web
+resolve inside Chromium (--host-resolver-rules), and a public name's address
+is left to the allow-list.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+from dataclasses import dataclass, field
+from fnmatch import fnmatchcase
+from urllib.parse import urlsplit
+
+_LOCAL_NAMES = ("localhost", "localhost.localdomain", "ip6-localhost", "ip6-loopback")
+
+
+def _ip_of(host: str) -> ipaddress.IPv4Address | ipaddress.IPv6Address | None:
+    h = host.strip("[]")
+    try:
+        return ipaddress.ip_address(h)
+    except ValueError:
+        pass
+    # forms Chromium also accepts as IPv4: a single integer, hex, dotted with fewer parts
+    try:
+        if h.isdigit():
+            return ipaddress.IPv4Address(int(h))
+        if h.lower().startswith("0x"):
+            return ipaddress.IPv4Address(int(h, 16))
+    except (ValueError, ipaddress.AddressValueError):
+        return None
+    return None
+
+
+def _is_private_ip(ip: ipaddress.IPv4Address | ipaddress.IPv6Address) -> bool:
+    if isinstance(ip, ipaddress.IPv6Address) and ip.ipv4_mapped:
+        ip = ip.ipv4_mapped
+    return ip.is_loopback or ip.is_private or ip.is_link_local or ip.is_unspecified or ip.is_reserved \
+        or ip.is_multicast
+
+
+@dataclass
+class UrlPolicy:
+    """allow_hosts: fnmatch patterns (empty list = any public host). allow_private_hosts:
+    hosts allowed although they resolve to loopback/private addresses (the offline
+    sites, e.g. "*.test"). allow_private: allow every private/loopback address.
+    allow_file: allow file: URLs (tests only)."""
+
+    allow_hosts: list[str] = field(default_factory=list)
+    allow_private_hosts: list[str] = field(default_factory=list)
+    allow_private: bool = False
+    allow_file: bool = False
+
+    @classmethod
+    def offline(cls, hosts: list[str]) -> UrlPolicy:
+        """The offline web: only these hosts (patterns), all of them served from loopback."""
+        return cls(allow_hosts=list(hosts), allow_private_hosts=list(hosts))
+
+    def check(self, url: str) -> str | None:
+        """None if `url` may be loaded, else the reason it may not."""
+        try:
+            parts = urlsplit(url.strip())
+        except ValueError:
+            return f"malformed URL {url[:80]!r}"
+        scheme = parts.scheme.lower()
+        if scheme == "about":
+            return None if parts.path.lower() in ("blank", "srcdoc") else f"{scheme}: URLs are refused"
+        if scheme == "file":
+            return None if self.allow_file else "file: URLs are refused"
+        if scheme not in ("http", "https", "ws", "wss"):
+            return f"{scheme or 'scheme-less'}: URLs are refused (http and https only)"
+        try:
+            host = (parts.hostname or "").rstrip(".").lower()
+        except ValueError:
+            return f"malformed host in {url[:80]!r}"
+        if not host:
+            return "URL without a host"
+        if parts.username or parts.password:
+            return "URLs with credentials are refused"
+        allowed_private = any(fnmatchcase(host, p.lower()) for p in self.allow_private_hosts)
+        if self.allow_hosts and not allowed_private and not any(fnmatchcase(host, p.lower()) for p in self.allow_hosts):
+            return f"host {host} is not on the allow-list"
+        if allowed_private or self.allow_private:
+            return None
+        ip = _ip_of(host)
+        if ip is not None and _is_private_ip(ip):
+            return f"private, loopback or link-local address {host} is refused"
+        if host in _LOCAL_NAMES or host.endswith(".localhost") or host.endswith(".local") or host.endswith(".internal"):
+            return f"local host name {host} is refused"
+        return None

@@ -1,0 +1,95 @@
+"""What a page is doing: requests in flight, a navigation under way (until its load event), a crash.
+
+Why: after an action the session waits for the page to settle (a navigation
+to reach DOMContentLoaded, the network to go quiet) under a short cap, instead
+of sleeping a fixed time. The events come from Playwright; nothing is polled.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from typing import Any
+
+
+class PageWatch:
+    """Listens to one page's events; `settle(cap_s)` waits until it is quiet or the cap passes."""
+
+    def __init__(self, page: Any) -> None:
+        self.page = page
+        self.inflight: set[Any] = set()
+        self.nav_request: Any = None
+        self.crashed = False
+        self.closed = False
+        self.refused: list[str] = []  # main-frame navigations the policy refused, since last read
+        self.downloads: list[str] = []
+        self._changed = asyncio.Event()
+        page.on("request", self._on_request)
+        page.on("requestfinished", self._on_done)
+        page.on("requestfailed", self._on_done)
+        page.on("load", self._on_load)
+        page.on("crash", self._on_crash)
+        page.on("close", self._on_close)
+        page.on("download", self._on_download)
+
+    def _poke(self) -> None:
+        self._changed.set()
+
+    def _on_request(self, req: Any) -> None:
+        self.inflight.add(req)
+        try:
+            if req.is_navigation_request() and req.frame == self.page.main_frame:
+                self.nav_request = req
+        except Exception:
+            pass
+        self._poke()
+
+    def _on_done(self, req: Any) -> None:
+        self.inflight.discard(req)
+        if req is self.nav_request and req.failure is not None:
+            self.nav_request = None
+        self._poke()
+
+    def _on_load(self, _page: Any = None) -> None:
+        self.nav_request = None
+        self._poke()
+
+    def _on_crash(self, _page: Any = None) -> None:
+        self.crashed = True
+        self._poke()
+
+    def _on_close(self, _page: Any = None) -> None:
+        self.closed = True
+        self._poke()
+
+    def _on_download(self, download: Any) -> None:
+        try:
+            self.downloads.append(download.url)
+            asyncio.ensure_future(download.cancel())
+        except Exception:
+            pass
+
+    def quiet(self) -> bool:
+        return self.nav_request is None and not self.inflight
+
+    async def settle(self, cap_s: float) -> bool:
+        """Wait for no navigation pending and no request in flight; True if reached within cap_s."""
+        deadline = time.monotonic() + max(cap_s, 0.0)
+        while not (self.quiet() or self.crashed or self.closed):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
+            self._changed.clear()
+            try:
+                await asyncio.wait_for(self._changed.wait(), left)
+            except asyncio.TimeoutError:
+                return False
+        return True
+
+    def take_refused(self) -> list[str]:
+        out, self.refused = self.refused, []
+        return out
+
+    def take_downloads(self) -> list[str]:
+        out, self.downloads = self.downloads, []
+        return out
