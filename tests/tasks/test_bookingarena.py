@@ -81,3 +81,28 @@ def test_a_later_today_moves_the_dates(bench, today):
     lo, _ = window(today + dt.timedelta(days=200))
     dates = [dt.date.fromisoformat(c.value) for t in later for c in t.constraints if c.kind == "date"]
     assert min(dates) >= lo
+
+
+def _agrees(kind: str, name: str, want, got) -> bool:
+    if kind == "price":
+        return got <= want
+    if kind == "rating" or name == "bedrooms":
+        return got >= want
+    if kind == "category":
+        return str(got).lower() == want
+    return got == want
+
+
+def test_a_matching_item_reports_every_value_in_the_sites_own_facts(bench, inventory):
+    """The offline sites' oracle speaks through each item's facts(); a matching item must agree with the task."""
+    checked = 0
+    for t in bench:
+        found = matches(inventory, t.site, {c.name: c.value for c in t.constraints})
+        ok = []
+        for item in found:
+            facts = item.facts()
+            if all(_agrees(c.kind, c.name, c.value, facts[c.name]) for c in t.constraints if c.name in facts):
+                ok.append(item)
+        assert ok, t.task_id
+        checked += sum(c.name in found[0].facts() for c in t.constraints)
+    assert checked > 300

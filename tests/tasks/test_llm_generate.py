@@ -55,7 +55,8 @@ def test_date_rules():
 
 
 async def test_generation_parses_validates_and_deduplicates():
-    first = _reply([GOOD_EASY, GOOD_EASY.replace("two", "2"), "Log in and find hotels in Rome on March 3, 2027.",
+    near_old = "Please look for hotels in Vienna from March 1, 2027 to March 4, 2027 for two adults"
+    first = _reply([GOOD_EASY, near_old, GOOD_EASY.replace("two", "2"), "Log in and find hotels in Rome on March 3, 2027.",
                     "Search hotels in Rome on March 40, 2027 now."],
                    [GOOD_MED, "Find a hotel in Rome from March 3, 2027 to March 5, 2027 and pay for it with my card."],
                    [GOOD_HARD, "Find a hotel in Rome on June 3, 2027 for 2 adults and open it."])
@@ -77,6 +78,8 @@ async def test_generation_parses_validates_and_deduplicates():
     reasons = " | ".join(r for _, r in rep.rejected)
     for why in ("duplicates", "account", "pay", "outside", "no tasks could be read"):
         assert why in reasons, why
+    dups = [text for text, r in rep.rejected if "duplicates" in r]
+    assert dups == [near_old, GOOD_EASY.replace("two", "2")]
     assert rep.replies == 3 and rep.unreadable == 1
     prompt = llm.requests[0]["messages"][-1]["content"]
     assert "Vienna" in prompt  # tasks already made are shown
