@@ -182,7 +182,7 @@ def draw_stay(inv: Inventory, site: SiteSpec, k: int, rng: random.Random, alias_
         if "star_rating" in groups:
             v["star_rating"] = li.stars
         if "bedrooms" in groups:
-            v["bedrooms"] = max(1, li.bedrooms - rng.choice([0, 0, 1]))
+            v["bedrooms"] = li.bedrooms  # exact: counts are matched exactly by the judges
         if "min_rating" in groups:
             v["min_rating"] = max(5.0, math.floor(li.rating * 2) / 2 - rng.choice([0, 0.5, 1.0]))
         if "max_price" in groups:

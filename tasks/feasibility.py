@@ -42,6 +42,8 @@ def stay_matches(inv: Inventory, site: str, c: dict[str, Any]) -> list:
             found = [li for li in found if not li.amenities.get(name)]
     if "rental_type" in c:
         found = [li for li in found if li.kind == "rental"]
+    if "bedrooms" in c:  # the inventory's filter is a minimum; a count constraint is exact
+        found = [li for li in found if li.bedrooms == int(c["bedrooms"])]
     return [li for li in found if li.city == c["location"]]
 
 
@@ -56,8 +58,10 @@ def flight_matches(inv: Inventory, site: str, c: dict[str, Any]) -> list:
                                passengers=int(c.get("passengers", c.get("adults", 1))),
                                cabin=c.get("cabin_class", "economy"), filters=filters)
     airline = _lower(c.get("airline"))
+    stops = None if "stops" not in c else (0 if c["stops"] == "nonstop" else int(str(c["stops"]).split()[0]))
     return [i for i in found if i.out.origin_city == c["origin"] and i.out.dest_city == c["destination"]
-            and (airline is None or _lower(i.out.airline) == airline)]
+            and (airline is None or _lower(i.out.airline) == airline)
+            and (stops is None or i.stops == stops)]  # the site's filter is "at most"; the category is exact
 
 
 def bus_matches(inv: Inventory, c: dict[str, Any]) -> list:

@@ -107,8 +107,7 @@ def stay_intent(c: dict[str, Any], rng: random.Random, hotel: bool, place: str) 
         details.append(f"in {_plural(c['rooms'], 'room')}")
     if "bedrooms" in c:
         n = c["bedrooms"]
-        details.append(rng.choice([f"with at least {_plural(n, 'bedroom')}", f"with {n}+ bedrooms"]) if n > 1
-                       else "with at least 1 bedroom")
+        details.append(rng.choice([f"with {_plural(n, 'bedroom')}", f"with exactly {_plural(n, 'bedroom')}"]))
     details += _amenities(c, rng)
     if "min_rating" in c:
         details.append(rng.choice([f"rated {_rating(c['min_rating'])} or higher",
@@ -149,7 +148,7 @@ def flight_intent(c: dict[str, Any], rng: random.Random, origin: str, dest: str)
     if (p := _party(c, rng)) is not None:
         details.append(p)
     if "stops" in c and c["stops"] != "nonstop":
-        details.append(f"with {c['stops']} at most" if rng.random() < 0.5 else f"with no more than {c['stops']}")
+        details.append(rng.choice([f"with exactly {c['stops']}", f"with {c['stops']} on the way"]))
     if "airline" in c:
         details.append(rng.choice([f"on {c['airline']}", f"flying {c['airline']}"]))
     if "max_price" in c:

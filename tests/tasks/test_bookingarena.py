@@ -86,7 +86,7 @@ def test_a_later_today_moves_the_dates(bench, today):
 def _agrees(kind: str, name: str, want, got) -> bool:
     if kind == "price":
         return got <= want
-    if kind == "rating" or name == "bedrooms":
+    if kind == "rating":
         return got >= want
     if kind == "category":
         return str(got).lower() == want
