@@ -21,7 +21,7 @@ _SITE_PREFIX = ["On {t}, ", "Using {t}, ", "On {t}: "]
 def intent_for(d: Draft, rng: random.Random) -> str:
     v = dict(d.values)
     if d.product == "stays":
-        text = stay_intent(v, rng, d.hotel, d.places["location"])
+        text = stay_intent(v, rng, d.hotel, d.places["location"], d.child_ages)
     elif d.product == "flights":
         text = flight_intent(v, rng, d.places["origin"], d.places["destination"])
     elif d.product == "bus":

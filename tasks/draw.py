@@ -40,6 +40,7 @@ class Draft:
     values: dict[str, Any]
     places: dict[str, str] = field(default_factory=dict)  # location/origin/destination -> text used in wording
     hotel: bool = True
+    child_ages: tuple[int, ...] = ()  # said in the text where the site asks each child's age (not graded)
 
     def ordered(self) -> list[tuple[str, Any]]:
         rank = {n: i for i, n in enumerate(ORDER)}
@@ -187,7 +188,9 @@ def draw_stay(inv: Inventory, site: SiteSpec, k: int, rng: random.Random, alias_
             v["min_rating"] = max(5.0, math.floor(li.rating * 2) / 2 - rng.choice([0, 0.5, 1.0]))
         if "max_price" in groups:
             v["max_price"] = _nice_ceiling(li.nightly_price or li.base_price, rng)
-        return Draft(site, "stays", v, {"location": _place(inv, li.city, rng, alias_rate)}, hotel=li.kind == "hotel")
+        ages = tuple(rng.randint(2, 15) for _ in range(v.get("children", 0))) if site.children_ages else ()
+        return Draft(site, "stays", v, {"location": _place(inv, li.city, rng, alias_rate)}, hotel=li.kind == "hotel",
+                     child_ages=ages)
     return None
 
 

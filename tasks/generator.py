@@ -73,7 +73,7 @@ def make_infeasible(inv: Inventory, d: Draft) -> Draft | None:
     values = {**d.values, "max_price": limit}
     if matches(inv, d.site.name, values):
         return None
-    return Draft(d.site, d.product, values, d.places, d.hotel)
+    return Draft(d.site, d.product, values, d.places, d.hotel, d.child_ages)
 
 
 def generate(n: int, seed: int = 0, today: dt.date | None = None, sites: str | list[str] = "all",

@@ -51,9 +51,17 @@ def _rating(v: Any) -> str:
     return f"{v:g}"
 
 
-def _party(c: dict[str, Any], rng: random.Random) -> str | None:
+def _ages(ages: tuple[int, ...]) -> str:
+    if not ages:
+        return ""
+    if len(ages) == 1:
+        return f" (aged {ages[0]})"
+    return f" (aged {', '.join(map(str, ages[:-1]))} and {ages[-1]})"
+
+
+def _party(c: dict[str, Any], rng: random.Random, ages: tuple[int, ...] = ()) -> str | None:
     if "adults" in c and "children" in c:
-        return f"for {_plural(c['adults'], 'adult')} and {_plural(c['children'], 'child', 'children')}"
+        return f"for {_plural(c['adults'], 'adult')} and {_plural(c['children'], 'child', 'children')}{_ages(ages)}"
     if "adults" in c:
         return f"for {_plural(c['adults'], 'adult')}"
     if "guests" in c:
@@ -96,12 +104,13 @@ def _stay_noun(c: dict[str, Any], hotel: bool) -> str:
     return f"{stars}hotel" if hotel else (f"{stars}vacation rental" if not stars else f"{stars}place")
 
 
-def stay_intent(c: dict[str, Any], rng: random.Random, hotel: bool, place: str) -> str:
-    """A stay request. `place` is how the city is written (its name, or an alias people use)."""
+def stay_intent(c: dict[str, Any], rng: random.Random, hotel: bool, place: str, ages: tuple[int, ...] = ()) -> str:
+    """A stay request. `place` is how the city is written (its name, or an alias people use); `ages` are the
+    children's ages, said where the site asks for them so the task needs no follow-up question."""
     select = c.get("made_selection") is True
     noun = _stay_noun(c, hotel)
     details: list[str] = []
-    if (p := _party(c, rng)) is not None:
+    if (p := _party(c, rng, ages)) is not None:
         details.append(p)
     if "rooms" in c:
         details.append(f"in {_plural(c['rooms'], 'room')}")

@@ -106,3 +106,15 @@ def test_a_matching_item_reports_every_value_in_the_sites_own_facts(bench, inven
         assert ok, t.task_id
         checked += sum(c.name in found[0].facts() for c in t.constraints)
     assert checked > 300
+
+
+def test_children_ages_are_given_where_the_site_asks_for_them(bench, generated):
+    import re
+
+    asked = [t for t in bench + generated if any(c.name == "children" for c in t.constraints)]
+    assert asked
+    for t in asked:
+        if site_by_name(t.site).children_ages:
+            n = next(c.value for c in t.constraints if c.name == "children")
+            m = re.search(r"\(aged ([\d, and]+)\)", t.intent)
+            assert m and len(re.findall(r"\d+", m.group(1))) == n, t.intent
