@@ -94,7 +94,7 @@ def build_dataset(run: str, tokenizer_path: str, dataset: str, max_len: int, see
     fs, shards = example_shards(run)
     if not shards:
         raise NoExamples(f"no examples in {run} (RUN/examples/ has no committed shards; run `rollwright curate`)")
-    ds = ray.data.read_parquet(shards, filesystem=fs, columns=COLUMNS)
+    ds = ray.data.read_parquet(shards, filesystem=fs).select_columns(COLUMNS)
     if dataset != "all":
         ds = ds.map_batches(keep_dataset(dataset), batch_format="pyarrow")
     if shuffle:

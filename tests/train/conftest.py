@@ -49,8 +49,13 @@ def tokenizer(tiny_model):
 
 @pytest.fixture(scope="session")
 def ray_session():
-    import ray
+    import os
 
+    import ray
+    import ray.data
+
+    os.environ.setdefault("RAY_TRAIN_HEALTH_CHECK_INTERVAL_S", "0.5")  # notice a finished or dead worker sooner
+    ray.data.DataContext.get_current().enable_progress_bars = False
     tmp = tempfile.mkdtemp(prefix="rw-ray-train-", dir="/tmp")
     ray.init(num_cpus=4, object_store_memory=200 * 1024 * 1024, include_dashboard=False, log_to_driver=False,
              _temp_dir=tmp)

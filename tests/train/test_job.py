@@ -1,0 +1,105 @@
+"""The Ray Train job on the tiny Mistral: it learns, survives a dead worker, scales without changing the step."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from rollwright.store import RunStore
+from tests.train.conftest import make_examples, write_run
+from train.config import TrainConfig
+from train.job import run_training
+
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("ray_session")]
+
+
+@pytest.fixture(scope="module")
+def overfit(tmp_path_factory, tiny_model):
+    """16 distinct examples repeated 8 times (8 steps of 16), LoRA on q/v plus lm_head, merged at the end.
+
+    Rank 0 is killed (os._exit) after step 3 on the first attempt; a checkpoint was taken at step 2.
+    """
+    root = tmp_path_factory.mktemp("overfit")
+    rows = [e.model_copy(update={"example_id": f"{e.example_id}-{r}"}) for r in range(8) for e in make_examples(16)]
+    run = write_run(root / "run", rows + make_examples(5, dataset="success", seed=7))
+    cfg = TrainConfig(run=run, base_model=str(tiny_model), out=str(root / "adapter"), lr=1e-2, lora_dropout=0.0,
+                      lora_modules=["q_proj", "v_proj", "lm_head"], merge=True, checkpoint_every=2,
+                      crash_at_step=3, crash_marker=str(root / "crashed"), max_failures=1)
+    return cfg, run_training(cfg)
+
+
+def test_killed_worker_resumes_from_checkpoint(overfit):
+    cfg, res = overfit
+    assert open(cfg.crash_marker).read() == "3"  # the worker process really died after step 3
+    starts = [r["step"] for r in res.metrics if r.get("event") == "start"]
+    assert starts == [0, 2]  # the second attempt began at the step-2 checkpoint, not at step 0
+    assert res.resumed_from_step == 2
+    assert [r["step"] for r in res.metrics if "loss" in r] == list(range(1, 9))
+
+
+def test_loss_falls_when_overfitting(overfit):
+    cfg, res = overfit
+    steps = [r for r in res.metrics if "loss" in r]
+    assert res.steps == 8 and res.examples == 128  # only the 'partial' rows
+    assert steps[-1]["loss"] < 0.75 * steps[0]["loss"]
+    assert all(r["examples"] == 16 for r in steps)  # the global batch, every step
+
+
+def test_metrics_written_to_adapter_and_run(overfit):
+    cfg, res = overfit
+    with open(f"{res.adapter_path}/metrics.jsonl") as f:
+        steps = [r for r in map(json.loads, f) if "loss" in r]
+    assert [r["step"] for r in steps] == list(range(1, 9))
+    assert all(r["tokens_per_s"] > 0 and r["lr"] > 0 for r in steps)
+    assert steps[0]["lr"] > steps[-1]["lr"]  # cosine decay
+    summary = RunStore(cfg.run).summary()["train"]
+    assert summary["steps"] == 8 and summary["final_loss"] == pytest.approx(steps[-1]["loss"])
+    assert summary["dataset"] == "partial" and summary["resumed_from_step"] == 2
+
+
+def test_adapter_reloads_and_merges(overfit, tiny_model, tokenizer):
+    import torch
+    from transformers import AutoModelForCausalLM
+
+    from train.adapters import is_adapter, load_student
+    from train.sft import encode_example, pad_batch
+
+    cfg, res = overfit
+    assert is_adapter(res.adapter_path)
+    enc = [encode_example(tokenizer, e, 4096) for e in make_examples(16)]
+    b = pad_batch([e.input_ids for e in enc], [e.labels for e in enc], tokenizer.pad_token_id)
+    student = load_student(str(tiny_model), res.adapter_path)
+    base = AutoModelForCausalLM.from_pretrained(str(tiny_model))
+    merged = AutoModelForCausalLM.from_pretrained(res.merged_path)
+    assert not any("lora" in n for n, _ in merged.named_modules())
+    with torch.no_grad():
+        kw = {"input_ids": b["input_ids"], "attention_mask": b["attention_mask"], "labels": b["labels"]}
+        s_out, b_out, m_out = student(**kw), base(**kw), merged(**kw)
+    first = next(r["loss"] for r in res.metrics if "loss" in r)
+    assert b_out.loss.item() == pytest.approx(first, rel=1e-4)  # LoRA starts as the identity
+    assert s_out.loss.item() < res.final_loss  # the reloaded adapter is the trained one, one step past the last loss
+    assert torch.allclose(s_out.logits, m_out.logits, atol=1e-4)
+    assert not torch.allclose(s_out.logits, b_out.logits, atol=1e-2)
+
+
+def test_one_and_two_workers_take_the_same_step(tmp_path, tiny_model):
+    """16 examples = one global batch: same loss before the step, same adapter after it."""
+    from safetensors.torch import load_file
+
+    run = write_run(tmp_path / "run", make_examples(16))
+    out = {}
+    for workers in (1, 2):
+        cfg = TrainConfig(run=run, base_model=str(tiny_model), out=str(tmp_path / f"a{workers}"), workers=workers,
+                          lr=1e-2, lora_dropout=0.0)
+        res = run_training(cfg)
+        out[workers] = ([r for r in res.metrics if "loss" in r],
+                        load_file(f"{res.adapter_path}/adapter_model.safetensors"))
+    (one, w1), (two, w2) = out[1], out[2]
+    assert [r["examples"] for r in one] == [r["examples"] for r in two] == [16]
+    assert two[0]["loss"] == pytest.approx(one[0]["loss"], rel=1e-5)
+    assert two[0]["target_tokens"] == one[0]["target_tokens"]
+    assert w1.keys() == w2.keys() and len(w1) == 8  # 2 layers x (q, v) x (A, B)
+    for k in w1:
+        assert (w1[k] - w2[k]).abs().max().item() < 1e-5, k  # gradients averaged over workers, not summed
+    assert any(k.endswith("lora_B.weight") and w1[k].abs().max() > 0 for k in w1)  # the step did move B
