@@ -29,6 +29,9 @@ _CREDENTIALS = re.compile(
     r"\b(sign in|signed in|log ?in|logged in|password|my account|create an account|e-?mail address|phone number|"
     r"loyalty number|member number)\b", re.I)
 _CART = re.compile(r"\b(cart|basket|shopping bag)\b", re.I)
+_ANSWER = re.compile(r"^(how|what|which|when|who|is|are|does)\b|\b(tell me|let me know|report back|how many|how much "
+                     r"(?:does|is|would)|what is the)\b", re.I)
+_GUI = re.compile(r"\b(click|scroll|press|tap|button|drop-?down|text ?box|checkbox|input field|type (?:in|into))\b", re.I)
 
 
 @dataclass
@@ -66,6 +69,10 @@ def check_rules(text: str, today: dt.date, require_date: bool = True) -> str | N
         return "asks to pay"
     if _CREDENTIALS.search(text):
         return "needs an account or personal data"
+    if _ANSWER.search(text):
+        return "asks for an answer instead of reaching a page"
+    if _GUI.search(text):
+        return "gives GUI-level steps"
     return check_dates(text, today, require_date)
 
 

@@ -43,6 +43,18 @@ def test_parser_reads_json_with_trailing_commas_and_numbered_lists():
         parse_reply("I cannot help with that.")
 
 
+def test_rule_checks_for_answers_gui_steps_payment_and_accounts():
+    from tasks.llm_generate import check_rules
+
+    ok = "Find a hotel in Oslo from March 3, 2027 to March 5, 2027 and open its page."
+    assert check_rules(ok, TODAY) is None
+    assert "answer" in check_rules("How many hotels in Oslo have a pool on March 3, 2027?", TODAY)
+    assert "answer" in check_rules("Find hotels in Oslo on March 3, 2027 and tell me the cheapest price.", TODAY)
+    assert "GUI" in check_rules("Click the search button for hotels in Oslo on March 3, 2027.", TODAY)
+    assert "pay" in check_rules("Book a hotel in Oslo on March 3, 2027 and complete the payment.", TODAY)
+    assert "account" in check_rules("Sign in and find a hotel in Oslo on March 3, 2027.", TODAY)
+
+
 def test_date_rules():
     assert check_dates(GOOD_EASY, TODAY) is None
     assert "outside" in check_dates("Hotels in Rome from January 12, 2027 to January 14, 2027.", TODAY)
