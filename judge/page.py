@@ -25,6 +25,40 @@ _CONTROL_LINE = re.compile(r"^\[[^\]\n]*\] \[(?:" + "|".join(CONTROL_ROLES) + r"
 _KEY_DROP = re.compile(r"[^a-z0-9]")
 
 
+_LINK = re.compile(r"^\[[^\]]*\] \[link\] \[(.*?)\] \[(?:.*?, )?url: ([^\],]*)")
+_B64 = re.compile(r"[A-Za-z0-9_-]{16,}={0,2}")
+
+
+def _flatten(prefix: str, obj: object, out: list[tuple[str, str]]) -> None:
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            _flatten(key(str(k)), v, out)
+    elif isinstance(obj, list):
+        for v in obj:
+            _flatten(prefix, v, out)
+        if obj and all(not isinstance(v, dict | list) for v in obj):
+            out.append((prefix, ",".join(str(v) for v in obj)))
+    elif obj is not None and obj != "":
+        out.append((prefix, str(obj)))
+
+
+def _decoded_pairs(pairs: list[tuple[str, str]]) -> list[tuple[str, str]]:
+    out = []
+    for k, v in pairs:
+        out.append((k, v))
+        if _B64.fullmatch(v):
+            try:
+                import base64
+                import json
+
+                data = json.loads(base64.urlsafe_b64decode(v + "=" * (-len(v) % 4)))
+            except (ValueError, UnicodeDecodeError):
+                continue
+            if isinstance(data, dict):
+                _flatten(k, data, out)
+    return out
+
+
 def key(k: str) -> str:
     k = k.lower()
     return k if k.isalnum() else _KEY_DROP.sub("", k)
@@ -78,7 +112,12 @@ class PageView:
 
     @cached_property
     def params(self) -> list[tuple[str, str]]:
-        """(folded key, decoded value) of query and fragment; 'leg1=from:NYC,to:LAX' also yields (from, NYC)."""
+        """Query pairs, with base64url JSON blobs (opaque search states) decoded and flattened."""
+        return _decoded_pairs(self.raw_params)
+
+    @cached_property
+    def raw_params(self) -> list[tuple[str, str]]:
+        """(folded key, value) of query and fragment; 'leg1=from:NYC,to:LAX' also yields (from, NYC)."""
         out = []
         for part in (self._split.query, self._split.fragment):
             if not part:
@@ -96,6 +135,36 @@ class PageView:
                 elif "=" in v:  # fs=stops=0
                     sk, _, sv = v.partition("=")
                     out.append((key(sk), sv))
+        return out
+
+    @cached_property
+    def state_pairs(self) -> frozenset[tuple[str, str]]:
+        return frozenset(self.params)
+
+    def active_links(self, name_rx: re.Pattern) -> list[str]:
+        """Names (lower case) of links matching `name_rx` that toggle a filter OFF: following them drops state.
+
+        Link-style filters (chips, sidebars of links) carry no checked state in the tree; the sign of an
+        active one is that its URL is the current search minus something."""
+        if "[link]" not in self.tree:
+            return []
+        out, t = [], self.tree
+        i = t.find("] [link] [")
+        while i >= 0:
+            s = t.rfind("\n", 0, i) + 1
+            e = t.find("\n", i)
+            e = len(t) if e < 0 else e
+            line = t[s:e]
+            i = t.find("] [link] [", e)
+            m = _LINK.match(line)
+            if not m or not name_rx.search(m.group(1).lower()):
+                continue
+            target = urlsplit(m.group(2))
+            if target.path and unquote_plus(target.path) != self.path:
+                continue
+            pairs = frozenset(_decoded_pairs([(key(k), v) for k, v in parse_qsl(target.query)]))
+            if pairs < self.state_pairs:
+                out.append(m.group(1).lower())
         return out
 
     def param_values(self, keys: frozenset[str] | set[str]) -> list[str]:

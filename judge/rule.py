@@ -37,8 +37,12 @@ def page_kind(v: PageView) -> str:
         return "botcheck"
     if C.REVIEW_PATH.search(path):
         return "review"
-    if C.LISTING_PATH.search(path):
+    segs = v.path_segments
+    if C.LISTING_PATH.search(path) or any(C.ITEM_SEGMENT.fullmatch(x) and not C.DATE_SEGMENT.fullmatch(x)
+                                          for x in segs[1:] if segs):
         return "listing"
+    if path in ("", "/") and not v.params:
+        return "home"
     if C.RESULTS_PATH.search(path):
         return "results"
     low = v.lower
@@ -49,7 +53,7 @@ def page_kind(v: PageView) -> str:
         return "listing"
     if results:
         return "results"
-    return "home" if path in ("", "/") else "other"
+    return "home" if path in ("", "/") or len(segs) == 1 and not v.params else "other"
 
 
 def _place_in(canon: str, raw: str, low: str | None = None) -> int:
@@ -83,13 +87,40 @@ class RuleJudge:
         return self._locale or _site_locale(site)
 
     async def judge(self, task: Task, step: Step, history: list[Step]) -> Verdict:
-        return self.judge_sync(task, step)
+        return self.judge_sync(task, step, history)
 
-    def judge_sync(self, task: Task, step: Step) -> Verdict:
+    def source_listing(self, step: Step, history: list[Step]) -> Step | None:
+        """On a review page: the listing page of the same item earlier in the trajectory, if any.
+
+        Review pages show the booking (dates, party, total) but rarely the item's own attributes;
+        those were stated on the item's listing page, which the agent passed through."""
+        if not history or page_kind(PageView(step.url, step.axtree)) != "review":
+            return None
+        ids = _item_ids(step.url)
+        only_reviews_between = True
+        for prev in reversed(history):
+            k = page_kind(PageView(prev.url, prev.axtree))
+            if k == "listing":
+                if only_reviews_between or ids & _item_ids(prev.url):
+                    return prev
+            elif k != "review":
+                only_reviews_between = False
+        return None
+
+    def history_key(self, step: Step, history: list[Step]) -> str:
+        """What of the history this judge's verdict depends on (for the verdict cache)."""
+        src = self.source_listing(step, history)
+        return "" if src is None else src.url + "\x00" + src.axtree
+
+    def judge_sync(self, task: Task, step: Step, history: list[Step] | None = None) -> Verdict:
         ctx = _Ctx(PageView(step.url, step.axtree, self.inputs.url, self.inputs.tree), self.locale_for(task.site), task)
+        src = self.source_listing(step, history or []) if any(_item_attr(c) for c in task.constraints) else None
+        src_ctx = _Ctx(PageView(src.url, src.axtree, self.inputs.url, self.inputs.tree), ctx.locale, task) if src else None
         out = []
         for c in task.constraints:
             state, ok = ctx.check(c)
+            if src_ctx is not None and _item_attr(c) and not (ok and c.kind == "price"):
+                state, ok = src_ctx.check(c)
             # model_construct: the fields are ours and typed already; validation would double the cost
             out.append(ConstraintVerdict.model_construct(name=c.name, ground_truth=c.value, agent_state=state,
                                                          matching=bool(ok), flagged=None))
@@ -202,7 +233,12 @@ class _Ctx:
         labels = C.LABELS.get(name, C.LABELS["date"])
 
         def keyed():
-            return [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
+            got = [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
+            for x in v.param_values(C.DATE_LIST_KEYS):
+                ms = find_dates(x, loc)
+                if len(ms) > pos and len(ms) >= 2:
+                    got.append(ms[pos])
+            return got
 
         def path():
             ms = find_dates(v.path, loc)
@@ -237,7 +273,9 @@ class _Ctx:
                     if pos == 1:
                         out.append(m)
                     continue
-                if _labelled(fold(body[max(s, m.start - 60):m.start]), labels, riv):
+                ps = body.rfind("\n", 0, max(s - 1, 0)) + 1 if s > 0 else s
+                label_from = ps if s - ps < 40 else s  # a short line above ('Check-in') labels this one
+                if _labelled(fold(body[max(label_from, m.start - 60):m.start]), labels, riv):
                     out.append(m)
             return out
 
@@ -246,10 +284,12 @@ class _Ctx:
     # ------------------------------------------------------------ counts
     def _count(self, c: Constraint) -> Check:
         want = to_int(c.value)
-        for tier in self._count_tiers(c.name):
-            ns = tier()
-            if ns:
-                return (want if want in ns else ns[0]), want in ns
+        names = [c.name] + (["passengers", "guests"] if c.name == "adults" else [])  # a party without children
+        for name in names:
+            for tier in self._count_tiers(name):
+                ns = tier()
+                if ns:
+                    return (want if want in ns else ns[0]), want in ns
         return None, False
 
     def _count_tiers(self, name: str):
@@ -266,7 +306,8 @@ class _Ctx:
             return got
 
         def path():
-            return [int(m.group(1)) for m in _count_rx(nouns, digits_only=True).finditer(v.path_lower)]
+            text = v.path_lower + " " + " ".join(x.lower() for _, x in v.raw_params if "/" in x)
+            return [int(m.group(1)) for m in _count_rx(nouns, digits_only=True).finditer(text)]
 
         def widgets():
             if not self.searched:
@@ -278,15 +319,17 @@ class _Ctx:
             if not self.searched:
                 return []
             body = v.content_lower + "\n" + v.buttons_lower
-            if not any(n in body for n in nouns):
-                return []
-            found = [to_int(m.group(1) or m.group(2)) for m in _count_rx(nouns).finditer(body)]
+            found = [to_int(m.group(1) or m.group(2)) for m in _count_rx(nouns).finditer(body)] \
+                if any(n in body for n in nouns) else []
             if name == "guests" and not found:
                 for m in _count_rx(C.COUNT_NOUNS["adults"]).finditer(body):
                     s, e = line_at(body, m.start())
                     kids = _count_rx(C.COUNT_NOUNS["children"]).search(body, m.end(), e)
                     found.append(to_int(m.group(1) or m.group(2)) + (to_int(kids.group(1) or kids.group(2)) if kids else 0))
-            return [n for n in found if n is not None]
+            found = [n for n in found if n is not None]
+            if not found and name == "children":
+                return [0]  # a search that shows its party and no children has none
+            return found
 
         return [keyed, path, widgets, text]
 
@@ -298,24 +341,29 @@ class _Ctx:
         for k, x in self.v.params:
             if k in keys or k.rstrip("s") in keys or k.replace("included", "") in keys:
                 on = on or to_bool(x) is True or (to_int(x) or 0) > 0
-            elif any(t in keys for t in _TOKENS.split(x.lower()) if t):
+            elif any(re.sub(r"[^a-z0-9]", "", t) in keys for t in _TOKENS.split(x.lower()) if t):
                 on = True
         if not on:
             rx = _names_rx(names)
             on = any(rx.search(ln.name.lower()) for ln in self.v.on_lines) or any(
-                rx.search(b) for b in self.v.buttons_with(_CHIP_WORDS))
+                rx.search(b) for b in self.v.buttons_with(_CHIP_WORDS)) or bool(self.v.active_links(rx))
         if not on and self.kind in ("listing", "review"):
             on = self._listing_has(names)
         return on, matches("amenity", c.value, on)
 
     def _listing_has(self, names) -> bool:
-        """A listing's own amenity list: the name stated on the page, not negated ('No pets')."""
+        """A listing's own amenity list: 'Pool: yes' / 'Pool: no', or the name stated and not negated ('No pets')."""
         low = self.v.content_lower
+        said = None
         for m in _names_rx(names).finditer(low):
-            s, _ = line_at(low, m.start())
-            if not re.search(r"\b(?:no|not|without)\b[^\n]{0,12}$", low[s:m.start()]):
-                return True
-        return False
+            s, e = line_at(low, m.start())
+            after = low[m.end():e]
+            yn = re.match(r"\s*[:\-–]\s*(yes|no|included|not available|available|✓|✗)\b", after)
+            if yn:
+                return yn.group(1) in ("yes", "included", "available", "✓")
+            if said is None and not re.search(r"\b(?:no|not|without)\b[^\n]{0,12}$", low[s:m.start()]):
+                said = True
+        return bool(said)
 
     def _category(self, c: Constraint) -> Check:
         want = category(c.value)
@@ -328,7 +376,11 @@ class _Ctx:
             text = ln.value if ln.value else ln.name
             if category(text) == want or rx.search(text.lower()):
                 return text, True
-        if self.kind in ("listing", "review") and rx.search(v.content_lower):
+        active = v.active_links(rx) if self.searched else []
+        if active:
+            return active[0], True
+        if (self.kind in ("listing", "review") or c.name in _SEARCH_CATEGORIES and self.searched) \
+                and rx.search(v.content_lower):
             return want, True
         return None, False
 
@@ -348,6 +400,7 @@ class _Ctx:
             out = []
             for x in v.param_values(C.URL_KEYS.get(c.name, F0)):
                 nums = [float(n) for n in re.findall(r"\d+(?:\.\d+)?", x)]
+                nums = [n for n in nums if n > 0]  # 0 is 'no bound' in search states
                 if nums:
                     out.append(max(nums) if kind == "price" else min(nums))
             return out
@@ -361,8 +414,12 @@ class _Ctx:
             return [n for ln in v.valued_lines if word.search(ln.name) for n in [to_number(ln.value)] if n is not None]
 
         def on():
-            return [n for ln in v.on_lines if kind == "price" or word.search(ln.raw) or c.name == "min_rating"
-                    for n in numbers(ln.name)] if self.searched else []
+            if not self.searched:
+                return []
+            got = [n for ln in v.on_lines if kind == "price" or word.search(ln.raw) or c.name == "min_rating"
+                   for n in numbers(ln.name)]
+            return got or [n for name in v.active_links(_BOUND_LINK[c.name if c.name in _BOUND_LINK else kind])
+                           for n in numbers(name)]
 
         def chips():
             if kind != "price" or not self.searched:
@@ -372,6 +429,10 @@ class _Ctx:
         def own():
             if self.kind not in ("listing", "review"):
                 return []
+            if kind == "price":
+                unit = [float((a or b).replace(",", "")) for a, b in C.UNIT_PRICE_RX.findall(v.content)]
+                if unit:
+                    return unit[:1]
             return [n for n in numbers(v.content)][:1]
 
         for tier in (keyed, widgets, on, chips, own):
@@ -388,11 +449,28 @@ class _Ctx:
         return (c.value if ok else None), ok
 
 
-_RANGE = re.compile(r"^\s*(?:[–—-]|to|until|→|-&gt;)\s*$", re.I)
+_RANGE = re.compile(r"^\s*(?:[–—-]|to|until|→|-&gt;)\s*(?:(?:mon|tue|wed|thu|fri|sat|sun)[a-z]*\.?,?\s*)?$", re.I)
 _TOKENS = re.compile(r"[,;|\s]+")
+_SEARCH_CATEGORIES = {"trip_type", "cabin_class"}  # search parameters the results summary states
+_BOUND_LINK = {"price": re.compile(r"under|up to|max|below|less than|\$"), "max_price": re.compile(r"under|up to|max|below|\$"),
+               "min_rating": re.compile(r"rated|rating|score|\+"), "star_rating": re.compile(r"star")}
 _CHIP_WORDS = ("remove", "clear", "×", "✕", "✖")
 _UPTO_WORDS = ("up to", "under", "max", "below", "less than")
 _WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
+
+
+_ITEM_CATEGORIES = {"rental_type", "property_type", "airline", "stops", "operator", "mode"}
+
+
+def _item_attr(c: Constraint) -> bool:
+    """Constraints on the item itself (stated on its listing page), not on the search."""
+    return c.kind in ("amenity", "rating", "price") or c.name in _ITEM_CATEGORIES or c.name == "bedrooms"
+
+
+def _item_ids(url: str) -> set[str]:
+    v = PageView(url, "")
+    toks = set(re.findall(r"(?<![\d-])\d+-\d+(?![\d-])|(?<![\d-])\d{3,}(?![\d-])", v.path))
+    return {t for t in toks if not C.DATE_SEGMENT.fullmatch(t)}
 
 
 def _same(m: DateMention, iso: str) -> bool:

@@ -14,15 +14,15 @@ F = frozenset
 # URL keys per constraint name (search state in the query string)
 URL_KEYS: dict[str, frozenset[str]] = {
     "location": F({"ss", "destination", "location", "query", "q", "place", "city", "where", "dest", "loc", "search",
-                   "cityname", "region", "area", "near", "destinationname", "stay", "l"}),
+                   "cityname", "region", "area", "near", "destinationname", "stay", "l", "c"}),
     "origin": F({"from", "origin", "fromcity", "origincity", "orig", "departurecity", "departure", "leavingfrom",
-                 "flyfrom", "o", "src", "source", "originname", "fromname"}),
+                 "flyfrom", "o", "src", "source", "originname", "fromname", "originid"}),
     "destination": F({"to", "destination", "tocity", "destinationcity", "dest", "arrivalcity", "goingto", "flyto",
                       "d", "dst", "destinationname", "toname"}),
     "start_date": F({"checkin", "checkindate", "startdate", "start", "arrival", "arrivaldate", "datefrom", "fromdate",
-                     "in", "checkinday", "ci", "begin", "arrive", "d1"}),
+                     "in", "checkinday", "ci", "begin", "arrive", "d1", "i"}),
     "end_date": F({"checkout", "checkoutdate", "enddate", "end", "departure", "departuredate", "dateto", "todate",
-                   "out", "co", "depart", "d2"}),
+                   "out", "co", "depart", "d2", "o"}),
     "departure_date": F({"departure", "departuredate", "depart", "departdate", "date", "outbound", "outbounddate",
                          "leave", "leavedate", "d1", "when", "traveldate", "journeydate"}),
     "return_date": F({"return", "returndate", "inbound", "inbounddate", "back", "d2", "returning"}),
@@ -31,14 +31,15 @@ URL_KEYS: dict[str, frozenset[str]] = {
                  "numguests", "guestcount"}),
     "adults": F({"adults", "adult", "groupadults", "numadults", "room1numadults", "nadults", "a"}),
     "children": F({"children", "child", "kids", "groupchildren", "numchildren", "room1numchildren", "c"}),
-    "rooms": F({"rooms", "room", "norooms", "numrooms", "nrooms", "roomcount"}),
+    "rooms": F({"rooms", "room", "norooms", "numrooms", "nrooms", "roomcount", "r"}),
     "bedrooms": F({"bedrooms", "minbedrooms", "bedroom", "beds", "br", "numbedrooms"}),
     "passengers": F({"passengers", "totalpassengers", "pax", "travelers", "travellers", "numpassengers",
-                     "passengercount", "seats"}),
-    "max_price": F({"maxprice", "pricemax", "price", "budget", "max", "maxrate", "pricelimit", "priceto", "under"}),
-    "min_rating": F({"minrating", "reviewscore", "rating", "score", "minscore", "guestrating", "review"}),
-    "star_rating": F({"stars", "starrating", "class", "hotelclass", "star", "minstars"}),
+                     "passengercount", "seats", "p"}),
+    "max_price": F({"maxprice", "pricemax", "price", "budget", "max", "maxrate", "pricelimit", "priceto", "under", "mp", "m"}),
+    "min_rating": F({"minrating", "reviewscore", "rating", "score", "minscore", "guestrating", "review", "mr"}),
+    "star_rating": F({"stars", "starrating", "class", "hotelclass", "star", "minstars", "st"}),
 }
+DATE_LIST_KEYS = F({"t", "dates", "daterange", "range"})  # both dates in one value, in order
 COUNT_ALL_GUESTS = ("adults", "children")  # guests = adults + children when no guests field is shown
 
 # Field labels per constraint name (folded), read from the line that holds a value or a date
@@ -85,13 +86,20 @@ RESULTS_CUES = ("sort by", "results", "properties found", "stays found", "flight
 BOTCHECK_CUES = ("verify you are human", "are you a robot", "security check", "captcha", "unusual traffic",
                  "confirm you are human", "bot check")
 RESULTS_PATH = re.compile(r"(?:^|/)(?:search|searchresults|results|s|find|find-hotels|hotel-search|flights-search|"
-                          r"journeys|journey-planner|map|stays|homes|rentals|listings|routes)(?:/|\.html|$)", re.I)
-LISTING_PATH = re.compile(r"(?:^|/)(?:hotel|hotels|property|listing|listings|rooms|room|home|homes|villa|rental|"
-                          r"rentals|stay|stays|flight|flights|offer|trip|fare|journey|route|unit|cabin|lodge)/"
-                          r"[\w.-]*\d[\w.-]*(?:/|\.html|$)", re.I)
-REVIEW_PATH = re.compile(r"(?:^|/)(?:book|booking|checkout|reserve|reservation|review|payment|confirm|details)(?:/|$)",
-                         re.I)
+                          r"journeys|journey-planner|map|stays|homes|rentals|listings|routes|fly|flights)(?:/|\.html|$)",
+                          re.I)
+LISTING_PATH = re.compile(r"(?:^|/)(?:hotel|property|listing|rooms|room|villa|rental|stay|offer|unit|cabin|lodge|"
+                          r"deal|inn|itinerary|flight-details|flight-information|fare|journey)/[^/]+", re.I)
+# an item id in the path: '101508', '3-429', 'the-lumen-hotel-101013.html' (dates are not ids)
+ITEM_SEGMENT = re.compile(r"\d+|\d+-\d+|[\w-]*[a-z][\w-]*-\d{3,}(?:\.html?)?", re.I)
+DATE_SEGMENT = re.compile(r"\d{4}-\d{1,2}-\d{1,2}|\d{1,2}-\d{1,2}-\d{4}")
+REVIEW_PATH = re.compile(r"(?:^|/)(?:book|checkout|reserve|reservation|review|payment|confirm|details|basket|"
+                         r"passengers|request|guest-details|flight-checkout|cart)(?:/|$)", re.I)
 BOTCHECK_PATH = re.compile(r"(?:^|/)(?:security|captcha|verify|challenge|botcheck)(?:/|$)", re.I)
+# a price with what it is per: the oracle's bound is nightly (stays) or per person (transport)
+UNIT_PRICE_RX = re.compile(r"[$€£]\s?(\d[\d,]*(?:\.\d+)?)[^$€£\d]{0,30}?(?:per night|/\s?night|a night|nightly|"
+                           r"per person|per passenger|per traveller|per traveler|per adult|per ticket|per seat|pp\b)"
+                           r"|nights? at [$€£]\s?(\d[\d,]*(?:\.\d+)?)", re.I)
 PRICE_RX = re.compile(r"(?:[$€£]|usd|eur|gbp)\s?(\d[\d,]*(?:\.\d+)?)|(\d[\d,]*(?:\.\d+)?)\s?(?:[$€£]|usd|eur)", re.I)
 RATING_RX = re.compile(r"(\d{1,2}(?:\.\d)?)\s?(?:/\s?10|out of 10)|(?:rated|rating|score)\s*:?\s*(\d{1,2}(?:\.\d)?)"
                        r"|(\d(?:\.\d)?)\s?\+", re.I)

@@ -37,6 +37,9 @@ def observation_digest(judge: Judge, task: Task, step: Step, history: list[Step]
         h.update(b"\x00shot" + (step.screenshot or b""))
     if inp.history:
         h.update(b"\x00hist" + "\n".join(s.action for s in history).encode())
+    extra = getattr(judge, "history_key", None)
+    if extra is not None:
+        h.update(b"\x00src" + extra(step, history).encode())
     return h.hexdigest()
 
 

@@ -152,7 +152,7 @@ def matches(kind: str, expected: Any, observed: Any, name: str = "") -> bool:
         return to_int(expected) is not None and to_int(expected) == to_int(observed)
     if kind == "price":
         e, o = to_number(expected), to_number(observed)
-        return e is not None and o is not None and o <= e + 1e-6
+        return e is not None and o is not None and o <= e + 0.5  # pages round prices to whole units
     if kind == "rating":
         e, o = to_number(expected), to_number(observed)
         if e is not None and o is not None and name == "min_rating" and e <= 10 < o <= 100:
