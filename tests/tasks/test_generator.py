@@ -37,6 +37,9 @@ def test_mix_of_difficulties_and_sites(generated):
     assert all(diffs[d] > 0.2 * len(generated) for d in ("easy", "medium", "hard"))
     assert all(t.difficulty == difficulty_of(len(t.constraints)) for t in generated)
     assert len({t.site for t in generated}) == 20
+    from sites.catalog import site_by_name
+
+    assert all(c.name in site_by_name(t.site).constraints for t in generated for c in t.constraints)
     openers = Counter(t.intent.split()[0] for t in generated)
     assert len(openers) >= 8  # varied wording, not one template
 
