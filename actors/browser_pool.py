@@ -71,7 +71,7 @@ class BrowserPoolImpl:
             self.runner = None
 
 
-def make_pool(spec: PoolSpec, *, per_pool: int, max_restarts: int, strategy: str | None = None,
+def make_pool(spec: PoolSpec, *, per_pool: int, max_restarts: int, strategy: Any = None,
               num_cpus: float = 0.5) -> Any:
     import ray
 

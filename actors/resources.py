@@ -123,7 +123,7 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
     from actors.browser_pool import make_pool
     from actors.judging import make_curator, make_judge_actor
     from actors.policy_factory import policy_label
-    from actors.runtime import pool_strategy
+    from actors.runtime import pool_strategies
     from actors.sink import make_sink
     from actors.sites_host import start_sites
 
@@ -153,8 +153,8 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
                              chromium=settings()["chromium"])
         n = cfg.n_pools()
         per_pool = -(-cfg.concurrency // n)
-        pools = [make_pool(pool_spec, per_pool=per_pool, max_restarts=f.actor_restarts, strategy=pool_strategy(n))
-                 for _ in range(n)]
+        pools = [make_pool(pool_spec, per_pool=per_pool, max_restarts=f.actor_restarts, strategy=strategy)
+                 for strategy in pool_strategies(n)]
         started += pools
         ray.get([p.ready.remote() for p in pools], timeout=180)
         judges = [make_judge_actor(name, _judge_cfg(name, cfg)) for name in cfg.judges]

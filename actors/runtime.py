@@ -34,8 +34,8 @@ def init_ray(address: str | None = None, *, num_cpus: int | None = None,
     quiet = settings()["quiet"]
     kw: dict[str, Any] = dict(log_to_driver=not quiet, logging_level=logging.WARNING if quiet else logging.INFO,
                               configure_logging=True, ignore_reinit_error=True)
-    if address:
-        ray.init(address=address, **kw)
+    if address or os.environ.get("RAY_ADDRESS"):
+        ray.init(address=address or os.environ["RAY_ADDRESS"], **kw)  # inside a Ray job: its cluster
     else:
         tmp = settings()["ray_tmp"]
         ray.init(num_cpus=num_cpus or max(2, os.cpu_count() or 2), include_dashboard=False,
@@ -43,6 +43,13 @@ def init_ray(address: str | None = None, *, num_cpus: int | None = None,
     return ray
 
 
-def pool_strategy(n_pools: int) -> str | None:
-    """Spread browser pools over the nodes when there is more than one."""
-    return "SPREAD" if n_pools > 1 else None
+def pool_strategies(n_pools: int) -> list[Any]:
+    """One scheduling strategy per browser pool: round-robin over the alive nodes (soft affinity, so a
+    lost node does not strand its pools); the default placement when there is one pool or one node."""
+    import ray
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    nodes = sorted(n["NodeID"] for n in ray.nodes() if n.get("Alive") and n.get("Resources", {}).get("CPU", 0) > 0)
+    if n_pools < 2 or len(nodes) < 2:
+        return [None] * n_pools
+    return [NodeAffinitySchedulingStrategy(nodes[i % len(nodes)], soft=True) for i in range(n_pools)]
