@@ -15,6 +15,8 @@
   /* ---------------- cookie banner and modals */
   document.addEventListener("click", function (e) {
     var t = e.target.closest("[data-consent],[data-close],[data-popover],[data-popover-close],[data-step],[role=option]");
+    if (!e.target.isConnected) return;
+    if (!e.target.closest("[data-ac]")) closeLists();
     if (!t) { closePopovers(e.target); return; }
     if (t.dataset.consent) { setCookie("consent", t.dataset.consent); var b = document.getElementById("cookie-banner"); if (b) b.remove(); }
     else if (t.dataset.close) { setCookie("nag_seen", "1"); var n = document.getElementById(t.dataset.close); if (n) n.remove(); }
@@ -78,7 +80,13 @@
   });
 
   /* ---------------- autocomplete */
-  var timer = null;
+  function closeLists() {
+    document.querySelectorAll("[data-ac] [role=listbox]").forEach(function (l) {
+      l.hidden = true;
+      var i = l.closest("[data-ac]").querySelector("input[role=combobox]");
+      if (i) i.setAttribute("aria-expanded", "false");
+    });
+  }
   function listFor(input) { return document.getElementById(input.getAttribute("aria-controls")); }
   function suggest(input) {
     var box = input.closest("[data-ac]"), list = listFor(input), q = input.value.trim();
@@ -110,8 +118,7 @@
     var t = e.target;
     if (t.getAttribute("role") !== "combobox") return;
     t.closest("[data-ac]").querySelector("input[type=hidden]").value = "";
-    clearTimeout(timer);
-    timer = setTimeout(function () { suggest(t); }, 60);
+    suggest(t);  /* at once, no debounce: a settle-wait after typing then sees the request in flight */
   });
   document.addEventListener("focusin", function (e) {
     var t = e.target;
@@ -119,7 +126,7 @@
   });
   document.addEventListener("keydown", function (e) {
     var t = e.target;
-    if (e.key === "Escape") { closeCalendars(); document.querySelectorAll(".popover").forEach(hidePopover); }
+    if (e.key === "Escape") { closeCalendars(); closeLists(); document.querySelectorAll(".popover").forEach(hidePopover); }
     if (!t.getAttribute || t.getAttribute("role") !== "combobox") return;
     var list = listFor(t), opts = list ? list.querySelectorAll("[role=option]") : [];
     if (!opts.length || list.hidden) return;
@@ -205,6 +212,6 @@
   document.addEventListener("click", function (e) {
     var b = e.target.closest("[data-calendar]");
     if (b) { e.preventDefault(); openCalendar(b); return; }
-    if (!e.target.closest(".calendar")) closeCalendars();
+    if (e.target.isConnected && !e.target.closest(".calendar")) closeCalendars();  /* redrawn months detach their buttons */
   });
 })();
