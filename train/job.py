@@ -83,6 +83,24 @@ def _export(checkpoint: Any, out: Path) -> list[dict[str, Any]]:
     return [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines() if line.strip()]
 
 
+def _last_line(err: BaseException) -> str:
+    lines = [ln.strip() for ln in str(err).splitlines() if ln.strip()]
+    return lines[-1] if lines else type(err).__name__
+
+
+def _fit(trainer: Any) -> Any:
+    """trainer.fit(), with Ray Train's failure (after its retries) as one TrainError line: the root cause."""
+    from ray.train import TrainingFailedError
+
+    try:
+        result = trainer.fit()
+    except TrainingFailedError as e:
+        raise TrainError(f"training failed: {_last_line(e)}") from e
+    if result.error is not None:
+        raise TrainError(f"training failed: {_last_line(result.error)}")
+    return result
+
+
 def run_training(cfg: TrainConfig) -> TrainResult:
     """Train on RUN/examples and write the adapter to cfg.out; see the module docstring."""
     started = time.perf_counter()
@@ -92,6 +110,8 @@ def run_training(cfg: TrainConfig) -> TrainResult:
         raise NoExamples(f"no '{cfg.dataset}' examples in {cfg.run} (choose --dataset, or run `rollwright curate`)")
     if examples < cfg.workers:
         raise ConfigError(f"{examples} examples cannot feed {cfg.workers} workers")
+    if cfg.strategy == "fsdp" and not cfg.on_gpu:
+        raise ConfigError("--strategy fsdp needs GPUs (--gpus-per-worker > 0); use ddp on CPU")
     storage = Path(cfg.storage_path)
     if cfg.resume and not (storage / RUN_NAME).exists():
         raise ConfigError(f"nothing to resume: no checkpoints at {storage}")
@@ -100,9 +120,7 @@ def run_training(cfg: TrainConfig) -> TrainResult:
     total = plan_steps(cfg, examples)
     _ensure_ray()
     dataset = build_dataset(cfg.run, cfg.base_model, cfg.dataset, cfg.max_len, cfg.seed, cfg.shuffle)
-    result = _trainer(cfg, total, dataset).fit()
-    if result.error is not None:
-        raise TrainError(f"training failed: {str(result.error).splitlines()[0] if str(result.error) else result.error!r}")
+    result = _fit(_trainer(cfg, total, dataset))
     out = Path(cfg.out).resolve()
     rows = _export(result.checkpoint, out)
     merged = None
