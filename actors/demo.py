@@ -1,0 +1,88 @@
+"""`rollwright demo`: the whole loop on one machine, in minutes.
+
+Offline sites and a local Ray come up; the scripted teacher collects on a
+slice of generated training tasks; rule and oracle judges score every step;
+the curator keeps the prefixes both agree on; then (when the training
+package is present) a LoRA student is trained on a tiny model built offline
+and evaluated on a slice of bookingarena-local. One summary screen at the end.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import time
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from rollwright.config import CollectConfig
+
+
+def _tiny_base(root: Path) -> str | None:
+    try:
+        from tests.support.tiny_model import default_tiny_model
+    except ImportError:
+        return None
+    return str(default_tiny_model())
+
+
+def _train_and_eval(out: str, concurrency: int, eval_tasks: int) -> dict[str, Any]:
+    try:
+        from train.config import TrainConfig
+        from train.job import run_training
+    except ImportError:
+        return {"skipped": "the training package is not installed"}
+    base = _tiny_base(Path(out))
+    if base is None:
+        return {"skipped": "no offline base model (tests/support/tiny_model.py is missing)"}
+    t0 = time.monotonic()
+    res = run_training(TrainConfig(run=out, base_model=base, out=f"{out}/student", max_steps=8, global_batch=4,
+                                   micro_batch=2, max_len=1024))
+    train_s = time.monotonic() - t0
+    from actors.evaluate import run_eval
+
+    ev = run_eval(tasks="bookingarena-local", base_model=base, adapter=res.adapter_path, out=f"{out}/eval",
+                  judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=6, progress="lines")
+    return {"train": res.model_dump(), "train_s": train_s, "eval": ev["stats"]}
+
+
+def run_demo(out: str | None = None, n_tasks: int = 16, concurrency: int = 4, train: bool = True,
+             policy: str = "scripted", eval_tasks: int = 4) -> dict[str, Any]:
+    from actors.pipeline import collect
+    from actors.report import format_stats, run_stats
+    from actors.runtime import init_ray
+
+    t0 = time.monotonic()
+    out = out or f"runs/demo-{dt.datetime.now():%Y%m%d-%H%M%S}"
+    typer.echo(f"rollwright demo -> {out}")
+    init_ray(None)
+    cfg = CollectConfig(tasks=f"generated:{n_tasks}:0", policy=policy, judges=["rule", "oracle"], curate=True,
+                        agree=["rule", "oracle"], concurrency=concurrency, per_pool=concurrency, max_steps=30,
+                        out=out, progress="auto")
+    collected = collect(cfg)
+    student: dict[str, Any] = {"skipped": "--no-train"}
+    if train:
+        try:
+            student = _train_and_eval(out, concurrency, eval_tasks)
+        except Exception as e:  # the collected data stays; say what failed
+            student = {"skipped": f"training failed: {type(e).__name__}: {e}"}
+    stats = run_stats(out)
+    screen = [format_stats(stats, f"\n== rollwright demo: {out}"),
+              f"collect          {collected['steps_per_s']} steps/s over {collected['wall_s']}s"]
+    if "train" in student:
+        tr, ev = student["train"], student["eval"]
+        screen.append(f"student          {tr['steps']} LoRA steps on {tr['examples']} examples "
+                      f"({student['train_s']:.0f}s) -> {tr['adapter_path']}")
+        j = (ev["judged"].get("judges") or {}).get("oracle") or {}
+        screen.append(f"student eval     {ev['trajectories']} bookingarena-local tasks: "
+                      f"SR {_f(j.get('sr'))}  CSR {_f(j.get('csr'))} (oracle)")
+    else:
+        screen.append(f"student          not trained: {student['skipped']}")
+    screen.append(f"time             {time.monotonic() - t0:.0f}s")
+    typer.echo("\n".join(screen))
+    return {"collect": collected, "student": student, "stats": stats}
+
+
+def _f(x: Any) -> str:
+    return "-" if x is None else f"{x:.3f}"

@@ -1,0 +1,95 @@
+"""A run's one-screen summary, and RUN/report.html.
+
+Why computed from the store (not from summary.json alone): a run may have been
+collected in several resumed pieces, judged or curated later; the committed
+records are the truth. Trajectories are read shard by shard with their steps
+dropped after counting, so a large run does not sit in memory.
+"""
+
+from __future__ import annotations
+
+import html
+from collections import Counter
+from typing import Any
+
+from rollwright.store import RunStore
+
+
+def run_stats(run: str) -> dict[str, Any]:
+    store = RunStore(run)
+    metas, steps, statuses = [], 0, Counter()
+    for t in store.iter_records("trajectories"):
+        steps += len(t.steps)
+        statuses[t.status] += 1
+        metas.append(t.model_copy(update={"steps": []}))
+    verdicts = list(store.iter_records("verdicts")) if store.shards("verdicts") else []
+    judged: dict[str, Any] = {}
+    if verdicts:
+        from judge.metrics import summarize
+
+        judged = summarize(metas, verdicts)
+    ex_trajs, examples, relabelled = set(), 0, 0
+    for shard in store.shards("examples"):
+        import pyarrow.parquet as pq
+
+        tab = pq.read_table(shard, filesystem=store.fs, columns=["traj_id", "relabelled"])
+        ex_trajs.update(tab.column("traj_id").to_pylist())
+        examples += tab.num_rows
+        relabelled += sum(1 for r in tab.column("relabelled").to_pylist() if r)
+    return {"trajectories": len(metas), "steps": steps, "statuses": dict(statuses), "judged": judged,
+            "examples": examples, "relabelled": relabelled, "usable_prefixes": len(ex_trajs),
+            "summary": store.summary()}
+
+
+def _accuracy(judged: dict[str, Any]) -> dict[str, float | None]:
+    out = {}
+    for name, acc in (judged.get("accuracy_vs_oracle") or {}).items():
+        out[name] = (acc.get("all") or {}).get("accuracy")
+    return out
+
+
+def format_stats(s: dict[str, Any], title: str = "") -> str:
+    lines = [title] if title else []
+    st = ", ".join(f"{k} {v}" for k, v in sorted(s["statuses"].items())) or "-"
+    lines.append(f"trajectories     {s['trajectories']}  ({st})")
+    lines.append(f"steps            {s['steps']}")
+    for name, j in (s["judged"].get("judges") or {}).items():
+        sr, csr = j.get("sr"), j.get("csr")
+        lines.append(f"judge {name:<10} SR {_f(sr)}  CSR {_f(csr)}")
+    for name, acc in _accuracy(s["judged"]).items():
+        lines.append(f"judge accuracy   {name} vs oracle: {_f(acc)} (per constraint)")
+    lines.append(f"usable prefixes  {s['usable_prefixes']} of {s['trajectories']} trajectories")
+    lines.append(f"examples         {s['examples']} ({s['relabelled']} hindsight-relabelled)")
+    return "\n".join(lines)
+
+
+def site_table(judged: dict[str, Any], judge: str) -> str:
+    by_site = ((judged.get("judges") or {}).get(judge) or {}).get("by_site") or {}
+    rows = [f"{'site':<22} {'n':>4} {'SR':>6} {'CSR':>6}"]
+    for site, r in by_site.items():
+        rows.append(f"{site:<22} {r.get('n', 0):>4} {_f(r.get('sr')):>6} {_f(r.get('csr')):>6}")
+    return "\n".join(rows)
+
+
+def _f(x: Any) -> str:
+    return "-" if x is None else f"{x:.3f}"
+
+
+def run_report(run: str, html_out: bool = True, **kw: Any) -> str:
+    html_out = kw.get("html", html_out)
+    s = run_stats(run)
+    text = format_stats(s, f"run {run}")
+    judges = list((s["judged"].get("judges") or {}))
+    if judges:
+        main = "oracle" if "oracle" in judges else judges[0]
+        text += f"\n\nper site ({main} judge)\n" + site_table(s["judged"], main)
+    if html_out:
+        store = RunStore(run)
+        page = ("<!doctype html><meta charset='utf-8'><title>rollwright report</title>"
+                f"<h1>rollwright run</h1><pre>{html.escape(text)}</pre>")
+        with store.fs.open_output_stream(f"{store.root}/report.html") as f:
+            f.write(page.encode())
+        text += f"\n\nwrote {run.rstrip('/')}/report.html"
+    store = RunStore(run)
+    store.update_summary("report", {k: v for k, v in s.items() if k not in ("summary", "judged")})
+    return text
