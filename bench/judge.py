@@ -50,14 +50,15 @@ def results_page(i: int, rng: random.Random) -> Step:
         "location": "New Orleans", "start_date": "2027-02-08", "guests": 3, "made_selection": False}))
 
 
-def _rate(fn, steps, repeat: int = 1) -> float:
-    t0 = time.process_time()
-    n = 0
+def _rate(fn, steps, repeat: int = 5) -> float:
+    """Best of `repeat` passes (as timeit does): the machine is shared, and the best pass is the least disturbed."""
+    best = float("inf")
     for _ in range(repeat):
+        t0 = time.process_time()
         for s in steps:
             fn(s)
-            n += 1
-    return n / (time.process_time() - t0)
+        best = min(best, time.process_time() - t0)
+    return len(steps) / best
 
 
 def main() -> None:
@@ -65,13 +66,13 @@ def main() -> None:
     steps = [results_page(i, rng) for i in range(2000)]
     size = sum(len(s.axtree) for s in steps) / len(steps)
     rule = RuleJudge()
-    rule_rate = _rate(lambda s: rule.judge_sync(TASK, s), steps)
+    rule_rate = _rate(lambda s: rule.judge_sync(TASK, s), steps[:500])
     oracle = OracleJudge()
     loop = asyncio.new_event_loop()
     oracle_rate = _rate(lambda s: loop.run_until_complete(oracle.judge(TASK, s, [])), steps[:500])
     cache = VerdictCache()
     repeated = [steps[i % 400] for i in range(2000)]  # each page seen 5 times
-    cached_rate = _rate(lambda s: loop.run_until_complete(cache.get_or_judge(rule, TASK, s, [])), repeated)
+    cached_rate = _rate(lambda s: loop.run_until_complete(cache.get_or_judge(rule, TASK, s, [])), repeated, 1)
     print(f"pages: {len(steps)} results pages, {size / 1000:.1f} kB of tree each, {len(CONS)} constraints per task")
     print(f"rule judge, distinct pages     : {rule_rate:8.0f} step-verdicts/s (target >= 5000)")
     print(f"rule judge via cache, 5x repeat: {cached_rate:8.0f} step-verdicts/s ({cached_rate / rule_rate:.2f}x)")

@@ -90,10 +90,11 @@ def judge_accuracy(verdicts: Iterable[Verdict], oracle_verdicts: Iterable[Verdic
         o = oracle.get((v.traj_id, v.t))
         if o is None:
             continue
+        same_order = [c.name for c in v.constraints] == [c.name for c in o.constraints]
         mine = {c.name: c for c in v.constraints}
-        for oc in o.constraints:
+        for i, oc in enumerate(o.constraints):
             kind = (kinds or {}).get(oc.name) or kind_of(oc.name)
-            c = mine.get(oc.name)
+            c = v.constraints[i] if same_order else mine.get(oc.name)
             for key in (kind, "all"):
                 box = counts[key]
                 if v.status != "judged" or c is None or c.matching is None:

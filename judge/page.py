@@ -59,6 +59,16 @@ def _decoded_pairs(pairs: list[tuple[str, str]]) -> list[tuple[str, str]]:
     return out
 
 
+_ENC: dict[str, bytes] = {}
+
+
+def _enc(w: str) -> bytes:
+    e = _ENC.get(w)
+    if e is None:
+        e = _ENC[w] = w.lower().encode("utf-8")
+    return e
+
+
 def key(k: str) -> str:
     k = k.lower()
     return k if k.isalnum() else _KEY_DROP.sub("", k)
@@ -146,18 +156,22 @@ class PageView:
 
         Link-style filters (chips, sidebars of links) carry no checked state in the tree; the sign of an
         active one is that its URL is the current search minus something."""
-        if "[link]" not in self.tree:
+        t = self.tree
+        if "url: " not in t:
             return []
-        out, t = [], self.tree
+        out = []
         i = t.find("] [link] [")
         while i >= 0:
-            s = t.rfind("\n", 0, i) + 1
             e = t.find("\n", i)
             e = len(t) if e < 0 else e
-            line = t[s:e]
+            j = i + 10
+            name = t[j:t.find("]", j, e)]
+            line_start = t.rfind("\n", 0, i) + 1
             i = t.find("] [link] [", e)
-            m = _LINK.match(line)
-            if not m or not name_rx.search(m.group(1).lower()):
+            if not name_rx.search(name.lower()) or t.find("url: ", j, e) < 0:
+                continue
+            m = _LINK.match(t[line_start:e])
+            if not m:
                 continue
             target = urlsplit(m.group(2))
             if target.path and unquote_plus(target.path) != self.path:
@@ -212,6 +226,16 @@ class PageView:
         return self.tree.lower()
 
     @cached_property
+    def lower_bytes(self) -> bytes:
+        """The page as UTF-8 bytes, ASCII-lowered: substring tests on bytes are several times faster than on
+        str once a page holds one non-ASCII character (·, ×, €), which real pages always do."""
+        return self.tree.encode("utf-8", "replace").lower()
+
+    def has(self, words: tuple[str, ...]) -> bool:
+        b = self.lower_bytes
+        return any(_enc(w) in b for w in words)
+
+    @cached_property
     def head_lower(self) -> str:
         """The first 2,000 characters, lower case: where interstitials and page titles say what they are."""
         return self.tree[:2000].lower()
@@ -240,6 +264,8 @@ class PageView:
 
     def buttons_with(self, words: tuple[str, ...]) -> list[str]:
         """Button lines (lower case) holding any of `words`."""
+        if not self.has(words):
+            return []  # cheap test on the raw page before any button is collected
         low = self.buttons_lower
         if not any(w in low for w in words):
             return []

@@ -21,7 +21,7 @@ from typing import Any, Callable
 from judge import rule_cues as C
 from judge.base import TREE_URL, JudgeInputs, verdict
 from judge.dates import DateMention, Locale, find_dates
-from judge.page import PageView, line_at
+from judge.page import PageView, _enc, line_at
 from judge.places import canonical_place, code_rx, fold, place_rx
 from judge.values import CATEGORY_SYNONYMS, category, kind_of, matches, to_bool, to_int, to_number
 from rollwright.schema import Constraint, ConstraintVerdict, Step, Task, Verdict
@@ -33,7 +33,7 @@ F0: frozenset[str] = frozenset()
 def page_kind(v: PageView) -> str:
     """home | results | listing | review | botcheck | other: the URL path first, page cues when it says nothing."""
     path = v.path
-    if C.BOTCHECK_PATH.search(path) or any(c in v.head_lower for c in C.BOTCHECK_CUES):
+    if C.BOTCHECK_PATH.search(path) or v.has(C.BOTCHECK_CUES):
         return "botcheck"
     if C.REVIEW_PATH.search(path):
         return "review"
@@ -45,11 +45,11 @@ def page_kind(v: PageView) -> str:
         return "home"
     if C.RESULTS_PATH.search(path):
         return "results"
-    low = v.lower
-    if sum(c in low for c in C.REVIEW_CUES) >= 2:
+    low = v.lower_bytes
+    if sum(_enc(c) in low for c in C.REVIEW_CUES) >= 2:
         return "review"
-    results = any(c in low for c in C.RESULTS_CUES)
-    if not results and any(c in low for c in C.LISTING_CUES):
+    results = v.has(C.RESULTS_CUES)
+    if not results and v.has(C.LISTING_CUES):
         return "listing"
     if results:
         return "results"
@@ -114,7 +114,7 @@ class RuleJudge:
 
     def judge_sync(self, task: Task, step: Step, history: list[Step] | None = None) -> Verdict:
         ctx = _Ctx(PageView(step.url, step.axtree, self.inputs.url, self.inputs.tree), self.locale_for(task.site), task)
-        src = self.source_listing(step, history or []) if any(_item_attr(c) for c in task.constraints) else None
+        src = self.source_listing(step, history) if history and any(map(_item_attr, task.constraints)) else None
         src_ctx = _Ctx(PageView(src.url, src.axtree, self.inputs.url, self.inputs.tree), ctx.locale, task) if src else None
         out = []
         for c in task.constraints:
