@@ -88,7 +88,7 @@ class StayUrls:
         am = sorted(st.amenities)
         if am:
             codes = [self.amen_code(a) for a in am]
-            p += [(self.amen, ",".join(codes))] if self.amen_join else [(self.amen, c) for c in codes]
+            p += [(self.amen, self.amen_join.join(codes))] if self.amen_join else [(self.amen, c) for c in codes]
         for k in ("rental_type", "property_type", "bedrooms", "star_rating", "max_price", "brand"):
             v = getattr(st, k)
             if v and k in self.names:
