@@ -15,6 +15,7 @@ import re
 from typing import Any
 
 from judge.dates import spoken
+from judge.errors import JudgeError
 from judge.lenient_json import loads_lenient
 from rollwright.schema import Constraint, Task
 
@@ -40,17 +41,9 @@ def _noun(task: Task, names: set[str]) -> tuple[str, str]:
 
 
 def _site_phrase(task: Task) -> str:
-    m = re.match(r"\s*(On|At|Using|Via)\s+([^,]+),\s*", task.intent)
-    if m:
-        return f"{m.group(1)} {m.group(2)}, "
-    title = task.site
-    try:
-        from sites.catalog import site_by_name
-
-        title = site_by_name(task.site).title
-    except Exception:  # noqa: BLE001 - a real-web site: its host name reads fine
-        pass
-    return f"On {title}, " if title else ""
+    """The original's site phrase ('On hilton.com, ', 'Using FarePilot, ', 'On Trivista: '), or none."""
+    m = re.match(r"\s*((?:On|At|Using|Via|With)\s+[^,:]+[,:])\s*", task.intent)
+    return m.group(1) + " " if m else ""
 
 
 def _date(task: Task, iso: Any) -> str:
@@ -64,9 +57,26 @@ def _article(word: str) -> str:
     return ("an " if word[:1].lower() in "aeiou" else "a ") + word
 
 
+def _as_written(task: Task, value: Any) -> Any:
+    """A text value in the task's own spelling ('Cascade Airlines', not the normalised 'cascade airlines')."""
+    if isinstance(value, str):
+        m = re.search(re.escape(value), task.intent, re.I)
+        if m:
+            return m.group()
+    return value
+
+
+def _money(v: Any) -> str:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return str(v)
+    return f"${f:,.0f}" if f.is_integer() else f"${f:,.2f}"
+
+
 def template_task(task: Task, satisfied: list[Constraint]) -> str:
     """The task rewritten for `satisfied` alone, deterministically."""
-    val = {c.name: c.value for c in satisfied}
+    val = {c.name: _as_written(task, c.value) for c in satisfied}
     sing, plur = _noun(task, set(val))
     picks = val.get("made_selection") is True
     head = []
@@ -123,7 +133,7 @@ def template_task(task: Task, satisfied: list[Constraint]) -> str:
         parts.append(f"by {val['mode']}")
     if "max_price" in val:
         per = " per night" if sing in ("hotel", "hotel room", "room", "stay", "place to stay") or "location" in val else ""
-        parts.append(f"for at most ${val['max_price']}{per}")
+        parts.append(f"for at most {_money(val['max_price'])}{per}")
     if "min_rating" in val:
         parts.append(f"rated {val['min_rating']} or higher")
     if "star_rating" in val:
@@ -131,11 +141,15 @@ def template_task(task: Task, satisfied: list[Constraint]) -> str:
     for c in satisfied:
         if c.kind == "text" and c.name not in val.keys() - {c.name}:
             parts.append(f"({c.name.replace('_', ' ')}: {c.value})")
-    return _site_phrase(task) + " ".join(parts)
+    body = " ".join(parts)
+    head = _site_phrase(task)
+    text = head + body if head else body[:1].upper() + body[1:]
+    return text + "." if task.intent.rstrip().endswith(".") else text
 
 
 def template_reasoning(new_task: str) -> str:
-    body = re.sub(r"^\s*(On|At|Using|Via)\s+[^,]+,\s*", "", new_task)
+    body = re.sub(r"^\s*(?:On|At|Using|Via|With)\s+[^,:]+[,:]\s*", "", new_task).rstrip(".")
+    body = body[:1].lower() + body[1:]
     return (f"The page now shows what the task asks for: I was to {body}, and the current page reflects all of it. "
             "Nothing is left to do, so I finish here.")
 
@@ -180,7 +194,7 @@ class LLMRelabeller:
             text, why = str(data.get("task", "")).strip(), str(data.get("reasoning", "")).strip()
             if text and why:
                 return text, why
-        except (PolicyError, ValueError, AttributeError):
+        except (PolicyError, JudgeError, ValueError, AttributeError):
             pass
         self.fallbacks += 1
         return await TemplateRelabeller().relabel(task, satisfied, stop_reasoning)
