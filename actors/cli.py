@@ -25,10 +25,9 @@ def _run_guarded(fn: Any, *a: Any, **kw: Any) -> Any:
     except KeyboardInterrupt:
         _fail("interrupted; what was committed stays committed (rerun with --resume)", 130)
     except Exception as e:  # dependency errors (bad task file, unreachable server): one line, not a traceback
-        name = type(e).__name__
-        if name.endswith(("Error", "Exception")) and type(e).__module__.split(".")[0] in {
-                "tasks", "sites", "policies", "judge", "webenv", "train", "rollwright"}:
-            _fail(f"{e}")
+        if type(e).__module__.split(".")[0] in {"tasks", "sites", "policies", "judge", "webenv", "train",
+                                                 "rollwright", "actors", "cluster", "pydantic"}:
+            _fail(f"{type(e).__name__}: {e}".splitlines()[0])
         raise
 
 
@@ -99,9 +98,10 @@ def register(app: typer.Typer) -> None:
     @app.command("demo")
     def demo(
         out: Optional[str] = typer.Option(None, "--out", help="run folder (default: a fresh folder under runs/)"),
-        tasks: int = typer.Option(16, "--tasks", help="generated training tasks to collect on"),
+        tasks: int = typer.Option(12, "--tasks", help="generated training tasks to collect on"),
         concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
         train: bool = typer.Option(True, "--train/--no-train", help="train and evaluate the student when available"),
+        eval_tasks: int = typer.Option(4, "--eval-tasks", help="bookingarena-local tasks the student is evaluated on"),
     ) -> None:
         """The whole loop on this machine: offline sites, local Ray, scripted teacher, judges, curation, student.
 
@@ -109,7 +109,10 @@ def register(app: typer.Typer) -> None:
         """
         from actors.demo import run_demo
 
-        _run_guarded(run_demo, out=out, n_tasks=tasks, concurrency=concurrency, train=train)
+        from actors.runtime import quiet_env
+
+        quiet_env()
+        _run_guarded(run_demo, out=out, n_tasks=tasks, concurrency=concurrency, train=train, eval_tasks=eval_tasks)
 
     @app.command("submit", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
     def submit(

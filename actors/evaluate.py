@@ -28,8 +28,11 @@ def serve_spec(base_model: str, adapter: str | None, out: str, gpu: bool) -> str
         return f"hf:{base_model}"
     merged = Path(out) / "merged-model"
     if not (merged / "config.json").exists():
+        from transformers.utils import logging as hf_logging
+
         from train.adapters import merge_adapter
 
+        hf_logging.disable_progress_bar()
         merge_adapter(base_model, adapter, str(merged))
     return f"hf:{merged}"
 

@@ -243,6 +243,14 @@ def collect(cfg: CollectConfig, progress_stream: Any = None, *, sites_info: dict
     runs and tasks it built instead of cfg.sites / cfg.tasks."""
     from actors.runtime import init_ray
 
+    from actors.resources import load_tasks_for
+
+    if tasks is None:
+        tasks = load_tasks_for(cfg, None)  # before Ray starts: a bad spec fails in a second
+        if not tasks:
+            from actors.errors import PipelineError
+
+            raise PipelineError(f"task set {cfg.tasks!r} holds no tasks")
     store, done, repaired = open_run(cfg)
     init_ray(cfg.address)
     res = bring_up(cfg, sites_info=sites_info, tasks=tasks)

@@ -76,7 +76,11 @@ def _f(x: Any) -> str:
 
 
 def run_report(run: str, html_out: bool = True, **kw: Any) -> str:
+    import os
+
     html_out = kw.get("html", html_out)
+    if "://" not in run and not os.path.isdir(run):
+        raise FileNotFoundError(f"no run folder at {run}")
     s = run_stats(run)
     text = format_stats(s, f"run {run}")
     judges = list((s["judged"].get("judges") or {}))
