@@ -1,0 +1,66 @@
+"""A dead LLM server is restarted by its LLMServer actor and the requests it dropped are retried.
+
+Real `transformers serve` on a tiny random model (its replies are gibberish,
+so each episode ends after three unparseable replies: exactly three requests).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import psutil
+import pytest
+
+from actors.pipeline import collect
+from rollwright.config import CollectConfig
+from rollwright.store import RunStore
+
+
+def _server_pids(model: str) -> set[int]:
+    out = set()
+    for p in psutil.process_iter(["cmdline"]):
+        try:
+            cmd = p.info["cmdline"] or []
+        except psutil.Error:
+            continue
+        if "serve" in cmd and model in cmd:
+            out.add(p.pid)
+    return out
+
+
+@pytest.mark.slow
+def test_killed_server_is_restarted_and_episodes_complete(ray_session, walk_site, tmp_path):
+    from tests.support.tiny_model import default_tiny_model
+
+    model = str(default_tiny_model())
+    tasks = walk_site.tasks(4, pages=3)
+    cfg = CollectConfig(tasks="walk", policy="student", teacher=f"hf:{model}", out=str(tmp_path / "r"),
+                        concurrency=2, per_pool=2, progress="off", max_steps=5,
+                        policy_options={"max_tokens": 48, "context_tokens": 2048})
+    result: dict = {}
+    t = threading.Thread(target=lambda: result.update(collect(cfg, sites_info=walk_site.info(), tasks=tasks)))
+    t.start()
+    deadline = time.time() + 240
+    while not _server_pids(model) and time.time() < deadline:
+        time.sleep(0.2)
+    first = _server_pids(model)
+    assert first, "the LLMServer actor never started transformers serve"
+    store = RunStore(str(tmp_path / "r"))
+    time.sleep(1.0)  # requests in flight
+    for pid in first:
+        os.kill(pid, signal.SIGKILL)
+    restarted: set[int] = set()
+    while t.is_alive() and time.time() < deadline:
+        restarted |= _server_pids(model) - first
+        time.sleep(0.2)
+    t.join(timeout=5)
+    assert result, "collect did not finish"
+    assert restarted, "the server was not restarted"
+    trajs = list(store.iter_records("trajectories"))
+    assert len(trajs) == 4
+    reasons = {tr.end_reason for tr in trajs}
+    assert reasons == {"parse_errors"}, [(tr.end_reason, tr.error) for tr in trajs]
+    assert all(len(tr.steps) == 3 for tr in trajs)
