@@ -43,6 +43,8 @@ def page_kind(v: PageView) -> str:
         return "listing"
     if path in ("", "/") and not v.params:
         return "home"
+    if "[alert]" in v.tree and not v.has(C.RESULTS_CUES):
+        return "home"  # a search form sent back with an error: no search ran, whatever the URL says
     if C.RESULTS_PATH.search(path):
         return "results"
     low = v.lower_bytes
@@ -156,7 +158,17 @@ class _Ctx:
 
     def check(self, c: Constraint) -> Check:
         kind = c.kind if c.kind != "text" else kind_of(c.name)
+        if not self.searched and kind not in ("selection", "text"):
+            # a home or bot-check page reflects no search: its form and its URL set nothing
+            off = kind == "amenity"
+            return (False if off else None), matches(kind, c.value, False) if off else False
         return getattr(self, f"_{kind}", self._text)(c)
+
+    @property
+    def url_has_state(self) -> bool:
+        """The URL spells the search (a date or a place in it): then a filter absent from it is not applied."""
+        v = self.v
+        return bool(find_dates(v.path + " " + " ".join(x for _, x in v.params), self.locale))
 
     def _selection(self, c: Constraint) -> Check:
         sel = self.kind in ("listing", "review")
@@ -398,7 +410,10 @@ class _Ctx:
 
         def keyed():
             out = []
-            for x in v.param_values(C.URL_KEYS.get(c.name, F0)):
+            keys = C.URL_KEYS.get(c.name, F0)
+            if kind == "price":
+                keys = keys | {k for k, _ in v.params if _PRICE_KEY.search(k)}
+            for x in v.param_values(keys):
                 nums = [float(n) for n in re.findall(r"\d+(?:\.\d+)?", x)]
                 nums = [n for n in nums if n > 0]  # 0 is 'no bound' in search states
                 if nums:
@@ -409,8 +424,8 @@ class _Ctx:
                                                                    "rat|score|review"), re.I)
 
         def widgets():
-            if not self.searched:
-                return []
+            if not self.searched or self.url_has_state:
+                return []  # with the search in the URL, a typed bound the URL lacks was never applied
             return [n for ln in v.valued_lines if word.search(ln.name) for n in [to_number(ln.value)] if n is not None]
 
         def on():
@@ -451,6 +466,7 @@ class _Ctx:
 
 _RANGE = re.compile(r"^\s*(?:[–—-]|to|until|→|-&gt;)\s*(?:(?:mon|tue|wed|thu|fri|sat|sun)[a-z]*\.?,?\s*)?$", re.I)
 _TOKENS = re.compile(r"[,;|\s]+")
+_PRICE_KEY = re.compile(r"(?:price|rate|budget|cost|fare).*(?:max|to|under)|(?:max|under).*(?:price|rate|budget|cost|fare)")
 _SEARCH_CATEGORIES = {"trip_type", "cabin_class"}  # search parameters the results summary states
 _BOUND_LINK = {"price": re.compile(r"under|up to|max|below|less than|\$"), "max_price": re.compile(r"under|up to|max|below|\$"),
                "min_rating": re.compile(r"rated|rating|score|\+"), "star_rating": re.compile(r"star")}

@@ -103,4 +103,4 @@ UNIT_PRICE_RX = re.compile(r"[$€£]\s?(\d[\d,]*(?:\.\d+)?)[^$€£\d]{0,30}?(?
 PRICE_RX = re.compile(r"(?:[$€£]|usd|eur|gbp)\s?(\d[\d,]*(?:\.\d+)?)|(\d[\d,]*(?:\.\d+)?)\s?(?:[$€£]|usd|eur)", re.I)
 RATING_RX = re.compile(r"(\d{1,2}(?:\.\d)?)\s?(?:/\s?10|out of 10)|(?:rated|rating|score)\s*:?\s*(\d{1,2}(?:\.\d)?)"
                        r"|(\d(?:\.\d)?)\s?\+", re.I)
-STARS_RX = re.compile(r"(\d)(?:\s|-)?stars?|(★+)", re.I)
+STARS_RX = re.compile(r"(\d)\+?(?:\s|-)?stars?|(★+)", re.I)
