@@ -1,18 +1,20 @@
 """An async client for one OpenAI-compatible chat server (vLLM, SGLang, `transformers serve`, hosted APIs).
 
-Why our own thin client over httpx rather than the `openai` library: the agent
-loop needs exactly one call (`/chat/completions`, non-streaming) with a
-per-server concurrency cap, a retry policy we choose (jittered exponential
-backoff on 429, 5xx and connection errors; never on other 4xx, where a resend
-cannot help), and errors mapped onto `policies.errors`. Measured in
-bench/client.py, this adds well under a millisecond per request over a raw
-HTTP call.
+Why our own thin client rather than the `openai` library: the agent loop
+needs exactly one call (`/chat/completions`, non-streaming) with a per-server
+concurrency cap, a retry policy we choose (jittered exponential backoff on
+429, 5xx and connection errors; never on other 4xx, where a resend cannot
+help), and errors mapped onto `policies.errors`. Why aiohttp under it rather
+than httpx: measured side by side in bench/client.py, httpx's pure-Python
+HTTP stack costs ~1-2.5 ms a request over a raw socket exchange on this
+machine, aiohttp's C parser ~0.3 ms; at thousands of agent steps a minute
+that is the difference. (aiohttp is already in the tree through ray[default].)
 
     client = ChatClient("http://127.0.0.1:8000/v1", model="meta-llama/Llama-3.3-70B-Instruct")
     result = await client.chat([{"role": "user", "content": "hi"}], max_tokens=64)
     await client.aclose()
 
-The httpx client and the semaphore are made on first use, inside the running
+The HTTP session and the semaphore are made on first use, inside the running
 event loop, so a ChatClient can be built anywhere (a Ray actor's __init__, a
 fixture) and used from the loop that calls it.
 """
@@ -21,12 +23,14 @@ from __future__ import annotations
 
 import asyncio
 import base64
+import json
 import random
 import re
 import time
 from typing import Any
+from urllib.parse import urlsplit
 
-import httpx
+import aiohttp
 from pydantic import BaseModel, Field
 
 from policies.errors import ContextExceeded, PolicyError, RequestRejected, ServerUnavailable
@@ -69,7 +73,7 @@ def with_images(messages: list[dict], images: list[bytes]) -> list[dict]:
 
 def _normalise_base(url: str) -> str:
     url = url.rstrip("/")
-    return url if httpx.URL(url).path not in ("", "/") else url + "/v1"
+    return url if urlsplit(url).path not in ("", "/") else url + "/v1"
 
 
 class ChatClient:
@@ -85,8 +89,8 @@ class ChatClient:
         self.timeout_s = timeout_s
         self.max_retries = max_retries
         self.backoff_s, self.backoff_cap_s = backoff_s, backoff_cap_s
-        self._headers = {"Authorization": f"Bearer {api_key}"}
-        self._http: httpx.AsyncClient | None = None
+        self._headers = {"Authorization": f"Bearer {api_key}", "Content-Type": "application/json"}
+        self._http: aiohttp.ClientSession | None = None
         self._sem: asyncio.Semaphore | None = None
         self.in_flight = 0
         self.requests_sent = 0  # HTTP attempts, retries included
@@ -94,13 +98,12 @@ class ChatClient:
     def __repr__(self) -> str:
         return f"ChatClient({self.base_url!r}, model={self.model!r})"
 
-    def _ensure(self) -> tuple[httpx.AsyncClient, asyncio.Semaphore]:
-        if self._http is None or self._http.is_closed:
-            self._http = httpx.AsyncClient(
-                base_url=self.base_url, headers=self._headers,
-                timeout=httpx.Timeout(self.timeout_s, connect=min(10.0, self.timeout_s)),
-                limits=httpx.Limits(max_connections=self.max_concurrency,
-                                    max_keepalive_connections=self.max_concurrency),
+    def _ensure(self) -> tuple[aiohttp.ClientSession, asyncio.Semaphore]:
+        if self._http is None or self._http.closed:
+            self._http = aiohttp.ClientSession(
+                headers=self._headers,
+                timeout=aiohttp.ClientTimeout(total=self.timeout_s, sock_connect=min(10.0, self.timeout_s)),
+                connector=aiohttp.TCPConnector(limit=self.max_concurrency, keepalive_timeout=30),
             )
         if self._sem is None:
             self._sem = asyncio.Semaphore(self.max_concurrency)
@@ -139,28 +142,28 @@ class ChatClient:
             self.in_flight -= 1
         return self._result(data, attempts, (time.perf_counter() - t0) * 1000)
 
-    async def _post_with_retries(self, http: httpx.AsyncClient, body: dict) -> tuple[dict, int]:
+    async def _post_with_retries(self, http: aiohttp.ClientSession, body: dict) -> tuple[dict, int]:
+        url, data = self.base_url + "/chat/completions", json.dumps(body).encode()
         last, status = "", None
         for attempt in range(self.max_retries + 1):
             retry_after: float | None = None
             self.requests_sent += 1
             try:
-                resp = await http.post("/chat/completions", json=body)
-            except httpx.TransportError as e:  # refused, reset, timeouts, protocol errors
+                async with http.post(url, data=data) as resp:
+                    status, raw, retry_after = resp.status, await resp.read(), _retry_after(resp.headers)
+            except (aiohttp.ClientError, asyncio.TimeoutError) as e:  # refused, reset, timeouts, bad framing
                 last, status = f"{type(e).__name__}: {e}".rstrip(": "), None
             else:
-                if resp.status_code < 300:
+                if status < 300:
                     try:
-                        return resp.json(), attempt + 1
+                        return json.loads(raw), attempt + 1
                     except ValueError:
-                        last, status = "reply is not JSON", resp.status_code
-                        raise ServerUnavailable(f"LLM server {self.base_url}: {last}", status) from None
-                status, last = resp.status_code, _detail(resp)
+                        raise ServerUnavailable(f"LLM server {self.base_url}: reply is not JSON", status) from None
+                last = _detail(raw)
                 if status != 429 and status < 500:
                     if _CONTEXT_MSG.search(last):
                         raise ContextExceeded(f"LLM server {self.base_url}: {last}")
                     raise RequestRejected(f"LLM server {self.base_url} rejected the request ({status}): {last}", status)
-                retry_after = _retry_after(resp)
             if attempt < self.max_retries:
                 await asyncio.sleep(self._delay(attempt, retry_after))
         raise ServerUnavailable(
@@ -193,23 +196,29 @@ class ChatClient:
         """True when the server lists its models (every OpenAI-compatible server has /v1/models)."""
         http, _ = self._ensure()
         try:
-            resp = await http.get("/models", timeout=timeout_s)
-        except httpx.TransportError:
+            async with http.get(self.base_url + "/models", timeout=aiohttp.ClientTimeout(total=timeout_s)) as resp:
+                return resp.status == 200
+        except (aiohttp.ClientError, asyncio.TimeoutError):
             return False
-        return resp.status_code == 200
 
     async def aclose(self) -> None:
         if self._http is not None:
-            await self._http.aclose()
+            await self._http.close()
             self._http = None
 
+    async def __aenter__(self) -> "ChatClient":
+        return self
 
-def _detail(resp: httpx.Response) -> str:
+    async def __aexit__(self, *exc: object) -> None:
+        await self.aclose()
+
+
+def _detail(raw: bytes) -> str:
     """The server's error message, from the usual JSON shapes or the raw text."""
     try:
-        data = resp.json()
+        data = json.loads(raw)
     except ValueError:
-        return resp.text[:300]
+        return raw[:300].decode(errors="replace")
     if isinstance(data, dict):
         err = data.get("error", data.get("detail", data.get("message")))
         if isinstance(err, dict):
@@ -219,8 +228,8 @@ def _detail(resp: httpx.Response) -> str:
     return str(data)[:300]
 
 
-def _retry_after(resp: httpx.Response) -> float | None:
-    value = resp.headers.get("retry-after")
+def _retry_after(headers) -> float | None:
+    value = headers.get("Retry-After")
     try:
         return max(0.0, float(value)) if value is not None else None
     except ValueError:

@@ -75,6 +75,12 @@ class ServerPool:
         for c in self.clients:
             await c.aclose()
 
+    async def __aenter__(self) -> "ServerPool":
+        return self
+
+    async def __aexit__(self, *exc: object) -> None:
+        await self.aclose()
+
     def _benched(self, i: int) -> bool:
         return self._benched_until[i] > time.monotonic()
 

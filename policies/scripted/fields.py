@@ -161,8 +161,13 @@ def count_move(tree: Tree, noun: str, target: int, mem: Memory) -> Move | None:
         if have is None or have == target or not mem.attempt(f"count:{noun}", 20):
             return None
         b = inc if have < target else dec
-        return Move(f"click [{b.id}]", "stepper", {"noun": noun, "have": have, "want": target,
-                                                   "dir": "up" if have < target else "down"})
+        target_id = b.id
+        if mem.last_action == f"click [{b.id}]":
+            # a third identical click in a row reads as a loop: press the sign inside the button instead
+            sign = next((n for n in tree.after(b, 2) if n.role == "StaticText" and n.name in ("+", "−", "-")), None)
+            target_id = sign.id if sign is not None else b.id
+        return Move(f"click [{target_id}]", "stepper", {"noun": noun, "have": have, "want": target,
+                                                        "dir": "up" if have < target else "down"})
     sel = tree.find("combobox", rf"^{noun}$")
     if sel is not None:
         if sel.value == str(target) or not mem.attempt(f"count:{noun}"):

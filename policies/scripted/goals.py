@@ -10,6 +10,7 @@ consistently on its misreading, as a person or an LLM would.
 from __future__ import annotations
 
 import datetime as dt
+import re
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -81,7 +82,8 @@ def goal_of(task: Task) -> Goal:
             k in c for k in ("departure_date", "passengers", "trip_type", "cabin_class", "airline", "operator",
                              "return_date", "stops"))):
         product = "routes"
-    elif "operator" in c or ("origin" in c and _bus_words(task.intent)):
+    elif "operator" in c or ("origin" in c and _bus_words(task.intent) and not any(
+            k in c for k in ("cabin_class", "trip_type", "return_date", "airline", "stops"))):
         product = "bus"
     elif "origin" in c or "destination" in c:
         product = "flights"
@@ -109,5 +111,4 @@ def goal_of(task: Task) -> Goal:
 
 
 def _bus_words(intent: str) -> bool:
-    s = intent.casefold()
-    return any(w in s for w in (" bus", "coach", "journey"))
+    return re.search(r"\b(bus|buses|coach|coaches)\b", intent, re.I) is not None

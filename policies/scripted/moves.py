@@ -25,6 +25,7 @@ class Memory:
     pages_seen: int = 0
     back_steps: int = 0
     steps: int = 0
+    last_action: str = ""
     stray_done: bool = False
     opened: set[str] = field(default_factory=set)  # listing names already opened
 

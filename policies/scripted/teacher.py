@@ -86,6 +86,7 @@ class ScriptedTeacher:
         t = len(history)
         move = self._mistake(ep, tree, t) or next_move(tree, ep.goal, ep.mem, strict_pick=not ep.mistakes.wrong_pick)
         ep.mem.steps += 1
+        ep.mem.last_action = move.action
         reasoning = explain(move, ep.rng)
         if move.done or move.action.startswith("stop"):
             self._episodes.pop(key, None)

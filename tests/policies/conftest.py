@@ -1,8 +1,9 @@
 """Session fixtures for the policies tests: the tiny model, and one real `transformers serve` on it.
 
 The server is started once per test session through policies.server.ServerProcess
-(so the launcher is exercised too) and stopped at the end; tests that kill it
-restart it before they return.
+(so the launcher is exercised too); its boot begins with the session, so it
+overlaps the quick tests, and it is stopped at the end. The one test that kills
+it is moved after every other policies test, so no second boot is paid.
 """
 
 from __future__ import annotations
@@ -11,22 +12,46 @@ import pytest
 
 from policies.server import ServerProcess
 from policies.specs import HfServeSpec
-from tests.support.tiny_model import default_tiny_model
+from tests.support.tiny_model import build_tiny_model
+
+KILLS_SERVER = "test_real_server_killed_mid_run"
+
+
+def pytest_collection_modifyitems(config, items):
+    """Move the server-killing test just after the last other policies test; nothing else moves."""
+    killers = [it for it in items if it.nodeid.startswith("tests/policies/") and KILLS_SERVER in it.name]
+    if not killers:
+        return
+    rest = [it for it in items if it not in killers]
+    mine = [i for i, it in enumerate(rest) if it.nodeid.startswith("tests/policies/")]
+    at = mine[-1] + 1 if mine else len(rest)
+    items[:] = rest[:at] + killers + rest[at:]
 
 
 @pytest.fixture(scope="session")
 def tiny_model():
-    return default_tiny_model()
+    """Our own copy (cached across sessions): other packages' tests find and kill servers of the shared one."""
+    import tempfile
+    from pathlib import Path
+
+    return build_tiny_model(Path(tempfile.gettempdir()) / "rollwright-policies-tiny")
 
 
-@pytest.fixture(scope="session")
-def hf_server(tiny_model):
-    server = ServerProcess(HfServeSpec(path=str(tiny_model), max_model_len=2048), startup_timeout_s=180)
-    server.start()
+@pytest.fixture(scope="session", autouse=True)
+def _hf_server_booting(tiny_model):
+    """Started (not awaited) when the session begins, so its ~10-30 s boot overlaps the quick tests."""
+    server = ServerProcess(HfServeSpec(path=str(tiny_model), max_model_len=2048), startup_timeout_s=240)
+    server.start(wait=False)
     try:
         yield server
     finally:
         server.stop()
+
+
+@pytest.fixture(scope="session")
+def hf_server(_hf_server_booting):
+    _hf_server_booting.wait_healthy()
+    return _hf_server_booting
 
 
 @pytest.fixture(scope="session")

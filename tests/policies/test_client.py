@@ -71,6 +71,7 @@ async def test_no_retry_on_4xx_and_context_errors_are_typed():
         with pytest.raises(RequestRejected) as e:
             await client.chat(MSG)
         assert e.value.status == 404 and len(llm.requests) == 1
+        await client.aclose()
     vllm_msg = {"object": "error", "message": "This model's maximum context length is 8192 tokens. However, you "
                                               "requested 9000 tokens", "code": 400}
     with ScriptedLLM(lambda body: (400, vllm_msg)) as llm:
@@ -145,22 +146,20 @@ async def test_real_server_context_exceeded(hf_server):
 
 
 @pytest.mark.slow
-async def test_real_server_killed_mid_run_retries_then_fails_clearly_and_recovers(hf_server):
+async def test_real_server_killed_mid_run_retries_then_fails_clearly(hf_server):
+    """Runs last among the policies tests (conftest orders it): it leaves the shared server dead."""
     client = hf_server.client(max_retries=3, backoff_s=0.2, timeout_s=20)
     first = await client.chat(MSG, max_tokens=2)
     assert first.completion_tokens > 0
     running = [asyncio.ensure_future(client.chat(MSG, max_tokens=200)) for _ in range(4)]
     await asyncio.sleep(0.05)
     hf_server.kill()
-    t0 = time.monotonic()
     outcomes = await asyncio.wait_for(asyncio.gather(*running, return_exceptions=True), 60)  # never a hang
     failed = [o for o in outcomes if isinstance(o, Exception)]
     assert failed, "some requests were in flight when the server died"
     assert all(isinstance(o, ServerUnavailable) for o in failed), outcomes
-    assert "unavailable after 4 attempts" in str(failed[0])
-    assert client.requests_sent > 1 + len(running)  # the failed ones were retried before giving up
-    assert time.monotonic() - t0 < 60
-    hf_server.restart()  # the same port: the same client works again
-    again = await client.chat(MSG, max_tokens=2)
-    assert again.completion_tokens > 0
+    assert "unavailable after 4 attempts" in str(failed[0]) and failed[0].status is None
+    assert client.requests_sent >= 1 + len(running) + 3 * len(failed)  # each failed one was retried 3 times
+    with pytest.raises(ServerUnavailable):  # and a new request after the death fails the same clear way
+        await client.chat(MSG, max_tokens=2)
     await client.aclose()

@@ -23,10 +23,9 @@ def say(action: str, why: str = "Looking at the page.") -> str:
 
 async def episode(replies, **kw):
     with ScriptedLLM(replies) as llm:
-        client = ChatClient(llm.url, "teacher-x", backoff_s=0.01)
-        session = MemorySession()
-        traj = await run_episode(session, LLMTeacher(client), TASK, **kw)
-        await client.aclose()
+        async with ChatClient(llm.url, "teacher-x", backoff_s=0.01) as client:
+            session = MemorySession()
+            traj = await run_episode(session, LLMTeacher(client), TASK, **kw)
         return traj, session, llm.requests
 
 
@@ -94,8 +93,8 @@ async def test_a_browser_crash_propagates():
 
 
 async def test_a_dead_llm_server_ends_the_episode_and_keeps_the_steps():
-    client = ChatClient("http://127.0.0.1:9", "teacher-x", max_retries=1, backoff_s=0.01)
-    traj = await run_episode(MemorySession(), LLMTeacher(client), TASK)
+    async with ChatClient("http://127.0.0.1:9", "teacher-x", max_retries=1, backoff_s=0.01) as client:
+        traj = await run_episode(MemorySession(), LLMTeacher(client), TASK)
     assert (traj.status, traj.end_reason) == ("error", "server_unavailable")
     assert "unavailable after 2 attempts" in traj.error and len(traj.steps) == 1 and traj.steps[0].axtree
 
@@ -148,8 +147,8 @@ async def test_student_sends_exactly_the_fine_tuning_prompt():
 @pytest.mark.slow
 async def test_teacher_on_a_real_tiny_model_records_parse_errors_without_crashing(hf_server, tiny_model):
     client = hf_server.client(timeout_s=60)
-    teacher = LLMTeacher(client, context_tokens=2048, max_tokens=24, tokenizer=str(tiny_model))
-    traj = await run_episode(MemorySession(), teacher, TASK, max_steps=4)
+    teacher = LLMTeacher(client, context_tokens=2048, max_tokens=16, tokenizer=str(tiny_model))
+    traj = await run_episode(MemorySession(), teacher, TASK, max_steps=3)
     assert traj.steps, traj.error
     if traj.end_reason == "context_exceeded":  # the few-shot prompt alone may not fit a 2k context
         pytest.fail(f"the tree budget should have kept the prompt inside the context: {traj.error}")

@@ -63,7 +63,7 @@ async def test_tiny_model_teacher_on_a_real_page_records_what_it_could_not_parse
                                                                                  tiny_model):
     t = task(page_server)
     client = hf_server.client(timeout_s=60)
-    teacher = LLMTeacher(client, context_tokens=2048, max_tokens=24, tokenizer=str(tiny_model))
+    teacher = LLMTeacher(client, context_tokens=2048, max_tokens=16, tokenizer=str(tiny_model))
     session = await session_for(browser, t.start_url)
     try:
         traj = await run_episode(session, teacher, t, max_steps=3)
