@@ -13,7 +13,7 @@ import os
 from collections.abc import Generator
 from typing import Any
 
-from webenv.errors import BrowserCrashed, UrlRefused, ActionError
+from webenv.errors import ActionError, BrowserCrashed, UrlRefused
 from webenv.session import DEFAULT_MAX_TREE_CHARS, Session
 from webenv.urlpolicy import UrlPolicy
 
@@ -142,15 +142,15 @@ class Browser:
         session = Session(self, context, policy, step_timeout_s=step_timeout_s,
                           observe_timeout_s=observe_timeout_s, settle_timeout_s=settle_timeout_s,
                           action_timeout_s=action_timeout_s, max_tree_chars=max_tree_chars, clickables=clickables)
-        await context.route("**/*", session._route)
         self._sessions.add(session)
         try:
+            await context.route("**/*", session._route)
             await session._open(url)
         except ActionError as e:
             session._pending_error = str(e)
-        except Exception as e:
-            await session.close()
-            if not self.alive:
+        except BaseException as e:  # includes cancellation by a caller's deadline: never leak the context
+            await asyncio.shield(session.close())
+            if isinstance(e, Exception) and not self.alive:
                 raise BrowserCrashed("the browser process is gone") from e
             raise
         return session

@@ -42,6 +42,16 @@ _DATE_IN = ("%Y-%m-%d", "%m/%d/%Y", "%d.%m.%Y", "%B %d, %Y", "%b %d, %Y", "%d %B
 _ID_RE = re.compile(r"^((?:\d+\.)?)(\d+)$")
 
 
+_PENDING: set[asyncio.Future] = set()
+
+
+def _background(coro: Any) -> None:
+    """Send a CDP call whose answer nobody waits for (kept referenced until done)."""
+    fut = asyncio.ensure_future(coro)
+    _PENDING.add(fut)
+    fut.add_done_callback(lambda f: (_PENDING.discard(f), f.cancelled() or f.exception()))
+
+
 class Target:
     """A resolved element: its Playwright handle and what kind of element it is."""
 
@@ -52,7 +62,7 @@ class Target:
         """Untag and drop the handle; bounded, since it also runs while a step is being cancelled."""
         async def _do() -> None:
             await self.handle.evaluate("(el, a) => { el.removeAttribute(a); }", _ATTR)
-            await self.handle.dispose()
+            await self.handle.dispose()  # after the untag: it needs the handle
 
         try:
             await asyncio.wait_for(_do(), 1.0)
@@ -75,7 +85,7 @@ async def resolve(reader: PageReader, ident: str) -> Target:
         res = await s.send("Runtime.callFunctionOn", {
             "objectId": obj["object"]["objectId"], "functionDeclaration": _TAG_JS,
             "arguments": [{"value": _ATTR}, {"value": tag}], "returnByValue": True})
-        await s.send("Runtime.releaseObject", {"objectId": obj["object"]["objectId"]})
+        _background(s.send("Runtime.releaseObject", {"objectId": obj["object"]["objectId"]}))
     except Exception:
         raise ActionError(f"no element [{ident}] on this page (ids change when the page changes; "
                           f"use an id from the latest observation)") from None

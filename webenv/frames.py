@@ -2,7 +2,7 @@
 
 One CDP session per page (kept for the page's life, never re-attached per call)
 plus one per out-of-process iframe (Playwright attaches those on request). Per
-session: `Page.getFrameTree`, then concurrently one `getFullAXTree(frameId)` per
+session: `Page.getFrameTree` (cached until frames change), then concurrently one `getFullAXTree(frameId)` per
 frame, `DOM.getFrameOwner` for frames not yet placed, and one
 `DOMSnapshot.captureSnapshot` for the elements the page makes clickable.
 Ids carry the session's key (`""` for the page itself, `"2."` for an OOPIF),
@@ -35,7 +35,10 @@ class PageReader:
         self._oopif_frames: dict[Any, str] = {}  # playwright Frame -> key
         self._owners: dict[str, tuple[str, int]] = {}  # frame id -> (owner key, owner backend id)
         self._next_key = 2
+        self._trees: dict[str, list[tuple[str, str | None]]] = {}
         self.frame_count = 0
+        for event in ("frameattached", "framedetached", "framenavigated"):
+            page.on(event, self._frames_changed)
 
     async def main_session(self) -> Any:
         if "" not in self._sessions:
@@ -68,9 +71,20 @@ class PageReader:
                 del self._oopif_frames[fr]
                 self._sessions.pop(key, None)
 
+    def _frames_changed(self, _frame: Any = None) -> None:
+        self._trees.clear()
+
+    async def _frame_ids(self, key: str, s: Any) -> list[tuple[str, str | None]]:
+        """(frame id, parent id) of the frames this session holds; cached until a frame attaches,
+        detaches or navigates (Playwright's frame events), so a steady page costs no extra call."""
+        ids = self._trees.get(key)
+        if ids is None:
+            tree = await s.send("Page.getFrameTree")
+            ids = self._trees[key] = list(_walk(tree["frameTree"]))
+        return ids
+
     async def _read_session(self, key: str, s: Any, clickables: bool) -> list[tuple[str, str | None, FrameAX]]:
-        tree = await s.send("Page.getFrameTree")
-        ids = list(_walk(tree["frameTree"]))
+        ids = await self._frame_ids(key, s)
         calls = [s.send("Accessibility.getFullAXTree", {"frameId": fid}) for fid, _ in ids]
         if clickables:
             calls.append(s.send("DOMSnapshot.captureSnapshot", _SNAPSHOT_ARGS))
@@ -107,7 +121,10 @@ class PageReader:
             per = await asyncio.gather(*(self._read_session(k, s, clickables) for k, s in list(self._sessions.items())),
                                        return_exceptions=True)
             if isinstance(per[0], BaseException):
-                raise per[0]
+                if attempt or not self._trees:
+                    raise per[0]
+                self._trees.clear()  # a frame went away before its event arrived: read the frame tree again
+                continue
             known = sum(len(p) for p in per if not isinstance(p, BaseException))
             if attempt or len(self.page.frames) <= known:
                 break

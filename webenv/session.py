@@ -152,16 +152,17 @@ class Session:
         refused = watch.take_refused() + [f"download refused: {u[:200]}" for u in watch.take_downloads()]
         if refused:  # the page went somewhere refused on its own, between steps
             self._pending_error = "; ".join(x for x in (self._pending_error, *refused) if x)
-        text, truncated, _ = await self._reader[page].read(max_chars=max_chars or self.max_tree_chars,
-                                                           clickables=self.clickables)
-        shot = None
+        # the tree, the tab titles and the screenshot are independent: one round trip's wait, not three
+        calls = [self._reader[page].read(max_chars=max_chars or self.max_tree_chars, clickables=self.clickables),
+                 self._tabs()]
         if screenshot:
             kind = "jpeg" if screenshot in ("jpeg", "jpg") else "png"
-            kw = {"quality": int(quality)} if kind == "jpeg" else {}
-            shot = await page.screenshot(type=kind, **kw)
-        title = await page.title()
-        return Observation(url=page.url, title=title, tabs=await self._tabs(), axtree=text, screenshot=shot,
-                           truncated=truncated)
+            calls.append(page.screenshot(type=kind, **({"quality": int(quality)} if kind == "jpeg" else {})))
+        done = await asyncio.gather(*calls)
+        (text, truncated, _), tabs = done[0], done[1]
+        shot = done[2] if screenshot else None
+        title = next((t.title for t in tabs if t.active), "")
+        return Observation(url=page.url, title=title, tabs=tabs, axtree=text, screenshot=shot, truncated=truncated)
 
     async def _tabs(self) -> list[Tab]:
         titles = await asyncio.gather(*(p.title() for p in self.pages), return_exceptions=True)

@@ -63,6 +63,8 @@ class PageWatch:
         self._poke()
 
     def _on_download(self, download: Any) -> None:
+        self.nav_request = None  # a navigation that turned into a download never loads
+        self._poke()
         try:
             self.downloads.append(download.url)
             asyncio.ensure_future(download.cancel())

@@ -69,10 +69,12 @@ async def test_goto_back_forward_hover_and_stop(open_session, pages):
     assert obs.url.endswith("/second.html")
     obs = await s.step(parse_action(f"hover [{find(obs.axtree, 'link', 'Back to tabs')}]"))
     assert obs.action_error is None
+    obs = await s.step(parse_action(f"goto [{pages.url('second.html', host='site-b.test')}]"))
+    assert obs.url.startswith("http://site-b.test") and "[heading] [Second page]" in obs.axtree  # another process
     obs = await s.step(parse_action("stop [the answer is 42]"))
     assert s.done and s.answer == "the answer is 42" and obs.action_error is None
     obs = await s.step(parse_action("go_back"))
-    assert "episode has ended" in obs.action_error and obs.url.endswith("/second.html")
+    assert "episode has ended" in obs.action_error and obs.url.startswith("http://site-b.test")
 
 
 async def test_new_tabs_from_target_blank_and_window_open(open_session):
