@@ -11,6 +11,7 @@ them, and the oracle judge (a floor: dictionary lookups only). The target is
 from __future__ import annotations
 
 import asyncio
+import os
 import random
 import time
 
@@ -73,7 +74,9 @@ def main() -> None:
     cache = VerdictCache()
     repeated = [steps[i % 400] for i in range(2000)]  # each page seen 5 times
     cached_rate = _rate(lambda s: loop.run_until_complete(cache.get_or_judge(rule, TASK, s, [])), repeated, 1)
-    print(f"pages: {len(steps)} results pages, {size / 1000:.1f} kB of tree each, {len(CONS)} constraints per task")
+    load = os.getloadavg()[0]
+    print(f"pages: {len(steps)} results pages, {size / 1000:.1f} kB of tree each, {len(CONS)} constraints per task; "
+          f"CPU time, best of 5; load average {load:.1f} on {os.cpu_count()} cores")
     print(f"rule judge, distinct pages     : {rule_rate:8.0f} step-verdicts/s (target >= 5000)")
     print(f"rule judge via cache, 5x repeat: {cached_rate:8.0f} step-verdicts/s ({cached_rate / rule_rate:.2f}x)")
     print(f"oracle judge (floor)           : {oracle_rate:8.0f} step-verdicts/s ({oracle_rate / rule_rate:.2f}x)")

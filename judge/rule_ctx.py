@@ -1,0 +1,49 @@
+"""The checks of one page for the rule judge: page facts computed once, dispatch by constraint kind."""
+
+from __future__ import annotations
+
+
+from judge.dates import Locale, find_dates
+from judge.page import PageView
+from judge.values import kind_of, matches
+from judge.rule_filters import FilterChecks
+from judge.rule_search import SearchChecks
+from judge.rule_text import Check, page_kind
+from rollwright.schema import Constraint
+
+
+class Ctx(SearchChecks, FilterChecks):
+    """The checks for one page; page facts computed once, on first use."""
+
+    def __init__(self, view: PageView, locale: Locale, task: Task):
+        self.v, self.locale, self.task = view, locale, task
+        self._kind: str | None = None
+
+    @property
+    def kind(self) -> str:
+        if self._kind is None:
+            self._kind = page_kind(self.v)
+        return self._kind
+
+    @property
+    def searched(self) -> bool:
+        return self.kind not in ("home", "botcheck")
+
+    def check(self, c: Constraint) -> Check:
+        kind = c.kind if c.kind != "text" else kind_of(c.name)
+        if not self.searched and kind not in ("selection", "text"):
+            # a home or bot-check page reflects no search: its form and its URL set nothing
+            off = kind == "amenity"
+            return (False if off else None), matches(kind, c.value, False) if off else False
+        return getattr(self, f"_{kind}", self._text)(c)
+
+    @property
+    def url_has_state(self) -> bool:
+        """The URL spells the search (a date or a place in it): then a filter absent from it is not applied."""
+        v = self.v
+        return bool(find_dates(v.path + " " + " ".join(x for _, x in v.params), self.locale))
+
+    def _selection(self, c: Constraint) -> Check:
+        sel = self.kind in ("listing", "review")
+        return sel, matches("selection", c.value, sel)
+

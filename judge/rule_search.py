@@ -1,0 +1,200 @@
+"""Rule checks for what a search sets: places, dates and counts, each read in tiers (URL keys, URL path,
+widgets, page text); the first tier that shows a value decides."""
+
+from __future__ import annotations
+
+
+from judge import rule_cues as C
+from judge.dates import find_dates
+from judge.page import line_at
+from judge.places import canonical_place, fold, place_rx
+from judge.values import to_int
+from judge.rule_text import (
+    F0,
+    Check,
+    _RANGE,
+    _count_rx,
+    _count_value,
+    _endpoint_slot,
+    _labelled,
+    _noun_rx,
+    _place_in,
+    _same,
+)
+from rollwright.schema import Constraint
+
+
+class SearchChecks:
+    """Mixin of `judge.rule_ctx.Ctx`: needs `v`, `locale`, `task`, `searched`."""
+
+    # ------------------------------------------------------------ places
+    def _keyed_place(self, canon: str, keys: frozenset[str]) -> Check | None:
+        vals = self.v.param_values(keys)
+        places = [x for x in vals if _place_in(canon, x) >= 0 or canonical_place(x)]
+        if not places:
+            return None
+        hit = next((x for x in places if _place_in(canon, x) >= 0), None)
+        return (hit or places[0]), hit is not None
+
+    def _location(self, c: Constraint) -> Check:
+        canon = canonical_place(c.value) or str(c.value)
+        got = self._keyed_place(canon, C.URL_KEYS.get(c.name, C.URL_KEYS["location"]))
+        if got:
+            return got
+        if _place_in(canon, self.v.path.replace("-", " ")) >= 0:
+            return canon, True
+        if self.searched and (_place_in(canon, self.v.content, self.v.content_lower) >= 0 or
+                              any(_place_in(canon, ln.value) >= 0 for ln in self.v.valued_lines)):
+            return canon, True
+        return None, False
+
+    def _origin(self, c: Constraint) -> Check:
+        return self._endpoint(c, "origin")
+
+    def _destination(self, c: Constraint) -> Check:
+        return self._endpoint(c, "destination")
+
+    def _endpoint(self, c: Constraint, role: str) -> Check:
+        canon = canonical_place(c.value) or str(c.value)
+        got = self._keyed_place(canon, C.URL_KEYS[role])
+        if got:
+            return got
+        other_name = "destination" if role == "origin" else "origin"
+        other = next((x.value for x in self.task.constraints if x.name == other_name), None)
+        other_canon = (canonical_place(other) or str(other)) if other else None
+        path = self.v.path
+        p_me = _place_in(canon, path)
+        if p_me >= 0:
+            p_other = _place_in(other_canon, path) if other_canon else -1
+            return canon, p_other < 0 or (p_me < p_other) == (role == "origin")
+        if not self.searched:
+            return None, False
+        for ln in self.v.valued_lines:
+            if _place_in(canon, ln.value) >= 0 and _endpoint_slot(fold(ln.name), "", 0) == role:
+                return canon, True
+        text = self.v.content + "\n" + self.v.buttons
+        low = text.lower()
+        for m in place_rx(canon)[1].finditer(low):
+            s, e = line_at(text, m.start())
+            if _endpoint_slot(fold(text[s:m.start()]), fold(text[m.start():e]), 0) == role:
+                return canon, True
+        return None, False
+
+    # ------------------------------------------------------------ dates
+    def _date(self, c: Constraint) -> Check:
+        want = str(c.value)
+        year = int(want[:4]) if want[:4].isdigit() else None
+        for tier in self._date_tiers(c.name):
+            ms = tier()
+            if ms:
+                hit = next((m for m in ms if _same(m, want)), None)
+                return (hit or ms[0]).iso(year), hit is not None
+        return None, False
+
+    def _date_tiers(self, name: str):
+        v, loc = self.v, self.locale
+        keys = C.URL_KEYS.get(name, C.URL_KEYS["date"])
+        pos = 0 if name in ("start_date", "departure_date", "date") else 1
+        labels = C.LABELS.get(name, C.LABELS["date"])
+
+        def keyed():
+            got = [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
+            for x in v.param_values(C.DATE_LIST_KEYS):
+                ms = find_dates(x, loc)
+                if len(ms) > pos and len(ms) >= 2:
+                    got.append(ms[pos])
+            return got
+
+        def path():
+            ms = find_dates(v.path, loc)
+            return [ms[pos]] if len(ms) > pos else []
+
+        def rivals():
+            names = {c.name for c in self.task.constraints}
+            return {lab for n, labs in C.LABELS.items() if n != name and n in names for lab in labs} - set(labels)
+
+        def widgets():
+            if not self.searched:
+                return []
+            riv = rivals()
+            return [ms[0] for ln in v.valued_lines for ms in [find_dates(ln.value, loc)]
+                    if ms and _labelled(fold(ln.name), labels, riv)]
+
+        def text():
+            if not self.searched:
+                return []
+            riv, out = rivals(), []
+            body = v.content + "\n" + "\n".join(ln.raw for ln in v.on_lines) + "\n" + v.buttons
+            ms = find_dates(body, loc)
+            for i, m in enumerate(ms):
+                s, e = line_at(body, m.start)
+                nxt = ms[i + 1] if i + 1 < len(ms) and ms[i + 1].start < e else None
+                prv = ms[i - 1] if i > 0 and ms[i - 1].end > s else None
+                if nxt and _RANGE.search(body[m.end:nxt.start]):
+                    if pos == 0:
+                        out.append(m)
+                    continue
+                if prv and _RANGE.search(body[prv.end:m.start]):
+                    if pos == 1:
+                        out.append(m)
+                    continue
+                ps = body.rfind("\n", 0, max(s - 1, 0)) + 1 if s > 0 else s
+                label_from = ps if s - ps < 40 else s  # a short line above ('Check-in') labels this one
+                if _labelled(fold(body[max(label_from, m.start - 60):m.start]), labels, riv):
+                    out.append(m)
+            return out
+
+        return [keyed, path, widgets, text]
+
+    # ------------------------------------------------------------ counts
+    def _count(self, c: Constraint) -> Check:
+        want = to_int(c.value)
+        names = [c.name] + (["passengers", "guests"] if c.name == "adults" else [])  # a party without children
+        for name in names:
+            for tier in self._count_tiers(name):
+                ns = tier()
+                if ns:
+                    return (want if want in ns else ns[0]), want in ns
+        return None, False
+
+    def _count_tiers(self, name: str):
+        v = self.v
+        nouns = C.COUNT_NOUNS.get(name, (name,))
+
+        def keyed():
+            got = [n for n in (_count_value(x) for x in v.param_values(C.URL_KEYS.get(name, F0))) if n is not None]
+            if not got and name in ("guests", "passengers"):
+                a = [n for n in map(_count_value, v.param_values(C.URL_KEYS["adults"])) if n is not None]
+                k = [n for n in map(_count_value, v.param_values(C.URL_KEYS["children"])) if n is not None]
+                if a:
+                    got = [a[0] + (k[0] if k else 0)]
+            return got
+
+        def path():
+            text = v.path_lower + " " + " ".join(x.lower() for _, x in v.raw_params if "/" in x)
+            return [int(m.group(1)) for m in _count_rx(nouns, digits_only=True).finditer(text)]
+
+        def widgets():
+            if not self.searched:
+                return []
+            rx = _noun_rx(nouns)
+            return [n for ln in v.valued_lines if rx.search(ln.name.lower()) for n in [to_int(ln.value)] if n is not None]
+
+        def text():
+            if not self.searched:
+                return []
+            body = v.content_lower + "\n" + v.buttons_lower
+            found = [to_int(m.group(1) or m.group(2)) for m in _count_rx(nouns).finditer(body)] \
+                if any(n in body for n in nouns) else []
+            if name == "guests" and not found:
+                for m in _count_rx(C.COUNT_NOUNS["adults"]).finditer(body):
+                    s, e = line_at(body, m.start())
+                    kids = _count_rx(C.COUNT_NOUNS["children"]).search(body, m.end(), e)
+                    found.append(to_int(m.group(1) or m.group(2)) + (to_int(kids.group(1) or kids.group(2)) if kids else 0))
+            found = [n for n in found if n is not None]
+            if not found and name == "children":
+                return [0]  # a search that shows its party and no children has none
+            return found
+
+        return [keyed, path, widgets, text]
+
