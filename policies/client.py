@@ -91,7 +91,9 @@ class ChatClient:
         self.backoff_s, self.backoff_cap_s = backoff_s, backoff_cap_s
         self._headers = {"Authorization": f"Bearer {api_key}", "Content-Type": "application/json"}
         self._http: aiohttp.ClientSession | None = None
+        self._loop: asyncio.AbstractEventLoop | None = None
         self._sem: asyncio.Semaphore | None = None
+        self._sem_loop: asyncio.AbstractEventLoop | None = None
         self.in_flight = 0
         self.requests_sent = 0  # HTTP attempts, retries included
 
@@ -99,15 +101,28 @@ class ChatClient:
         return f"ChatClient({self.base_url!r}, model={self.model!r})"
 
     def _ensure(self) -> tuple[aiohttp.ClientSession, asyncio.Semaphore]:
+        loop = asyncio.get_running_loop()
+        if self._http is not None and self._loop is not loop:  # reused from another event loop: start afresh
+            self._abandon()
         if self._http is None or self._http.closed:
             self._http = aiohttp.ClientSession(
                 headers=self._headers,
                 timeout=aiohttp.ClientTimeout(total=self.timeout_s, sock_connect=min(10.0, self.timeout_s)),
                 connector=aiohttp.TCPConnector(limit=self.max_concurrency, keepalive_timeout=30),
             )
-        if self._sem is None:
-            self._sem = asyncio.Semaphore(self.max_concurrency)
+            self._loop = loop
+        if self._sem is None or self._sem_loop is not loop:
+            self._sem, self._sem_loop = asyncio.Semaphore(self.max_concurrency), loop
         return self._http, self._sem
+
+    def _abandon(self) -> None:
+        """Drop a session whose loop is gone or another; its sockets are closed without awaiting."""
+        http, self._http = self._http, None
+        try:
+            http.connector._close()  # the synchronous part of close(); nothing to await on a foreign loop
+            http._connector = None
+        except Exception:  # a closed loop may refuse; the sockets go with the garbage collector
+            pass
 
     def payload(self, messages: list[dict], *, temperature: float = 0.0, top_p: float = 1.0, max_tokens: int = 512,
                 seed: int | None = None, stop: str | list[str] | None = None, images: list[bytes] | None = None,

@@ -163,3 +163,13 @@ async def test_real_server_killed_mid_run_retries_then_fails_clearly(hf_server):
     with pytest.raises(ServerUnavailable):  # and a new request after the death fails the same clear way
         await client.chat(MSG, max_tokens=2)
     await client.aclose()
+
+
+def test_one_client_works_from_two_event_loops_in_turn():
+    # judge and task commands may asyncio.run() twice with one client; the session follows the loop
+    with ScriptedLLM("again") as llm:
+        client = ChatClient(llm.url, "m")
+        assert asyncio.run(client.chat(MSG)).text == "again"
+        assert asyncio.run(client.chat(MSG)).text == "again"
+        asyncio.run(client.aclose())
+        assert len(llm.requests) == 2
