@@ -52,6 +52,7 @@ class ChatPolicy:
         self.seed = seed
         self.count = make_counter(tokenizer)
         self.tree_budget_tokens = tree_budget_tokens
+        self._system_counts: dict[str, int] = {}
 
     # ---- subclasses
     def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int,
@@ -69,14 +70,25 @@ class ChatPolicy:
         The budget is the context minus the answer, the rest of the prompt and a margin."""
         if self.tree_budget_tokens is not None:
             return [(self.tree_budget_tokens, v) for v in self.variants()[:1]]
-        out = []
+        out: list[tuple[int, dict[str, Any]]] = []
         for variant in self.variants():
             bare = self.messages(task, _without_tree(observation), history, 10**9, **variant)
-            rest = sum(self.count(m["content"]) + 8 for m in bare)
+            rest = sum(self._count_message(m) + 8 for m in bare)
             margin = 32 + self.context_tokens // 20
             out.append((self.context_tokens - self.max_tokens - rest - margin, variant))
+            if len(out) >= 2 and out[-2][0] >= MIN_TREE_TOKENS:
+                break  # the first that fits, and one leaner to fall back on
         first = next((i for i, (b, _) in enumerate(out) if b >= MIN_TREE_TOKENS), len(out) - 1)
         return [(max(MIN_TREE_TOKENS, b), v) for b, v in out[first:]]
+
+    def _count_message(self, message: dict) -> int:
+        """Token count of one message; system prompts repeat every step, so theirs are remembered."""
+        text = message["content"]
+        if message.get("role") != "system":
+            return self.count(text)
+        if text not in self._system_counts:
+            self._system_counts[text] = self.count(text)
+        return self._system_counts[text]
 
     async def act(self, task: Task, observation: Any, history: list[Step]) -> Decision:
         plan = self.plan(task, observation, history)

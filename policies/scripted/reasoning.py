@@ -38,7 +38,7 @@ _T: dict[str, list[str]] = {
     "type_place": [
         "The {label} field is still empty or wrong. I'll type \"{value}\" into it{ac}.",
         "Starting with the {label} box: the task says {value}, so I enter that{ac}.",
-        "I need to tell the site {where} {value}. Typing it into the {label} field{ac}.",
+        "I need to tell the site {where} {value}. I'll type it into the {label} field{ac}.",
     ],
     "pick_suggestion": [
         "The suggestion list under {label} offers \"{option}\", which is the {value} I want. Picking it.",

@@ -1,0 +1,75 @@
+"""The scripted teacher on the real offline sites in Chromium, scored by the oracle on the final page.
+
+One task per site (the one with the most constraints: the hardest flow each site offers) with the error
+model off; then the error model's mistakes, each forced on its own, seen in the oracle's verdict.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from bench.teacher import run_tasks
+from policies.scripted import ErrorModel, ScriptedTeacher
+
+pytestmark = pytest.mark.slow
+
+
+def hardest_per_site(tasks):
+    out = {}
+    for t in tasks:
+        if t.site not in out or len(t.constraints) > len(out[t.site].constraints):
+            out[t.site] = t
+    return list(out.values())
+
+
+async def test_errors_off_solves_one_task_on_every_site(sites_server, sites_browser, arena_tasks):
+    sample = hardest_per_site(arena_tasks)
+    assert len(sample) == 20
+    outs = await run_tasks(sites_server, sites_browser, sample, ScriptedTeacher(errors="off"), concurrency=3)
+    failed = [(o.task.task_id, o.unmet, [s.action for s in o.traj.steps]) for o in outs if o.csr < 1.0]
+    assert len(failed) <= 1, failed  # the brief's bar is 90%; bench/teacher.py measures all 120
+    for o in outs:
+        traj = o.traj
+        assert traj.policy == "scripted" and traj.status == "stopped", (o.task.task_id, traj.end_reason)
+        acted = [s for s in traj.steps if s.action]
+        assert all(s.reasoning.strip() for s in acted)
+        assert not any(s.action.startswith("goto") for s in acted)  # no URL beyond the start page
+        assert sum(bool(s.action_error) for s in acted) == 0, [(s.action, s.action_error) for s in acted]
+        assert len(acted) <= 30
+
+
+def only(**kw) -> ErrorModel:
+    base = dict(date_off=0, skip_filter=0, wrong_count=0, wrong_pick=0, stray_click=0, early_stop=0)
+    return ErrorModel(name="only-" + "-".join(kw), **{**base, **kw})
+
+
+async def test_a_forced_date_mistake_costs_exactly_that_constraint(sites_server, sites_browser, arena_tasks):
+    task = next(t for t in arena_tasks if t.site == "staylane" and t.difficulty == "hard")
+    teacher = ScriptedTeacher(errors=only(date_off=1.0))
+    assert teacher.name == "scripted:only-date_off"
+    (o,) = await run_tasks(sites_server, sites_browser, [task], teacher)
+    n = len(task.constraints)
+    assert o.csr == pytest.approx((n - 1) / n), o.unmet
+    assert len(o.unmet) == 1 and o.unmet[0].split("=")[0] in ("start_date", "end_date")
+
+
+async def test_a_skipped_filter_on_a_search_task_is_missing_from_the_results(sites_server, sites_browser,
+                                                                             arena_tasks):
+    from policies.scripted import goal_of
+
+    picked = next(t for t in arena_tasks if t.site == "staylane" and len(goal_of(t).filters) >= 2)
+    # the same task as a plain search (no listing to open): the filters must show on the results page
+    task = picked.model_copy(update={"task_id": picked.task_id + "-search", "constraints": [
+        c for c in picked.constraints if c.name != "made_selection"]})
+    (o,) = await run_tasks(sites_server, sites_browser, [task], ScriptedTeacher(errors=only(skip_filter=1.0)))
+    assert 0 < o.csr < 1 and len(o.unmet) == 1 and o.unmet[0].split("=")[0] in goal_of(task).filters
+
+
+async def test_default_profile_is_seeded_and_labelled(sites_server, sites_browser, arena_tasks):
+    task = next(t for t in arena_tasks if t.site == "coachrider" and t.difficulty == "hard")
+    teacher = ScriptedTeacher()
+    a = await run_tasks(sites_server, sites_browser, [task], teacher, seed=5)
+    b = await run_tasks(sites_server, sites_browser, [task], teacher, seed=5)
+    assert a[0].traj.policy == "scripted:default"
+    assert [s.reasoning for s in a[0].traj.steps] == [s.reasoning for s in b[0].traj.steps]
+    assert [s.action.split(" ")[0] for s in a[0].traj.steps] == [s.action.split(" ")[0] for s in b[0].traj.steps]
