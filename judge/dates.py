@@ -29,6 +29,7 @@ _PATTERNS = [
     ("dmy", re.compile(r"(?<![\d/])(\d{1,2})" + _ORD + r"\s+(?:of\s+)?" + _MON + r"(?:,?\s+(\d{4})\b)?", re.I)),
     ("num", re.compile(r"(?<![\d./])(\d{1,2})/(\d{1,2})(?:/(\d{4}|\d{2}))?(?![\d/])")),
     ("dot", re.compile(r"(?<![\d.])(\d{1,2})\.(\d{1,2})\.(\d{4})(?!\d)")),
+    ("dash", re.compile(r"(?<![\d-])(\d{1,2})-(\d{1,2})-(\d{4})(?![\d-])")),
     ("compact", re.compile(r"(?<!\d)(20\d{2})(\d{2})(\d{2})(?!\d)")),
 ]
 # Cheap pre-check: no digit next to a month name or separator means no date at all.
@@ -78,7 +79,7 @@ def find_dates(text: str, locale: Locale = "us") -> list[DateMention]:
                 y, mo, d = (int(g[2]) if g[2] else None), MONTHS[g[1][:3].lower()], int(g[0])
             else:
                 a, b = int(g[0]), int(g[1])
-                mo, d = (a, b) if (locale == "us" and fmt == "num") else (b, a)
+                mo, d = (a, b) if (locale == "us" and fmt in ("num", "dash")) else (b, a)
                 y = int(g[2]) if g[2] else None
                 if y is not None and y < 100:
                     y += 2000

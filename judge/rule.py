@@ -94,7 +94,7 @@ def _site_locale(site: str) -> Locale:
         return "us"
 
 
-_ITEM_CATEGORIES = {"rental_type", "property_type", "airline", "stops", "operator", "mode"}
+_ITEM_CATEGORIES = {"rental_type", "property_type", "airline", "stops", "operator", "mode", "trip_type", "cabin_class"}
 
 
 def _item_attr(c: Constraint) -> bool:

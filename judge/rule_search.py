@@ -101,7 +101,7 @@ class SearchChecks:
             got = [m for x in v.param_values(keys) for m in find_dates(x, loc)[:1]]
             for x in v.param_values(C.DATE_LIST_KEYS):
                 ms = find_dates(x, loc)
-                if len(ms) > pos and len(ms) >= 2:
+                if len(ms) > pos:  # a one-way trip lists one date: the departure
                     got.append(ms[pos])
             return got
 
@@ -142,6 +142,13 @@ class SearchChecks:
                 label_from = ps if s - ps < 40 else s  # a short line above ('Check-in') labels this one
                 if _labelled(fold(body[max(label_from, m.start - 60):m.start]), labels, riv):
                     out.append(m)
+            if not out and pos == 0 and name != "end_date":
+                # a summary that states a single date ('One way · Thu, Feb 11 · 1 passenger') states the first one
+                for i, m in enumerate(ms):
+                    s, e = line_at(body, m.start)
+                    if all(not (s <= x.start < e) for j, x in enumerate(ms) if j != i) and "·" in body[s:e]:
+                        out.append(m)
+                        break
             return out
 
         return [keyed, path, widgets, text]
@@ -181,8 +188,8 @@ class SearchChecks:
             return [n for ln in v.valued_lines if rx.search(ln.name.lower()) for n in [to_int(ln.value)] if n is not None]
 
         def text():
-            if not self.searched:
-                return []
+            if not self.searched or name == "bedrooms" and self.kind == "results":
+                return []  # result cards state each listing's bedrooms, not the search's
             body = v.content_lower + "\n" + v.buttons_lower
             found = [to_int(m.group(1) or m.group(2)) for m in _count_rx(nouns).finditer(body)] \
                 if any(n in body for n in nouns) else []

@@ -27,6 +27,17 @@ _WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine"
 
 
 
+_RESULTS_HEADING = re.compile(r"\[heading\] \[[^\]\n]*(?:\b\d+ (?:propert|home|stay|option|result|flight|journey|trip|"
+                              r"hotel|route|rental)|\bfound\b|\bresults\b)", re.I)
+
+
+def _card_links_out(tree: str) -> bool:
+    """The lone article is a result card: a link carries its title (to the item's own page)."""
+    i = tree.find("] [article] [")
+    name = tree[i + 13:tree.find("]", i + 13)]
+    return bool(name) and f"] [link] [{name}]" in tree
+
+
 def page_kind(v: PageView) -> str:
     """home | results | listing | review | botcheck | other: the URL path first, page cues when it says nothing."""
     path = v.path
@@ -40,6 +51,8 @@ def page_kind(v: PageView) -> str:
         return "listing"
     if path in ("", "/") and not v.params:
         return "home"
+    if v.tree.count("] [article] [") == 1 and not _RESULTS_HEADING.search(v.tree) and not _card_links_out(v.tree):
+        return "listing"  # one item's page: a single article, no count of results, no link to the item's own page
     if "[alert]" in v.tree and not v.has(C.RESULTS_CUES):
         return "home"  # a search form sent back with an error: no search ran, whatever the URL says
     if C.RESULTS_PATH.search(path):
