@@ -9,6 +9,7 @@ triple backticks:
 
 Variants real models write, and that we accept:
 - ''' instead of ``` (and a one-word language tag after an opening fence);
+- the phrase in markdown bold or italics (`**In summary, ... is:**`);
 - a fence left unclosed at the end of the reply (max_tokens or a stop string cut it);
 - single backticks around the action after the phrase, or the action bare on
   the line after the phrase;
@@ -32,7 +33,7 @@ from policies.errors import ParseError
 from policies.student_prompt import ACTION_PHRASE
 from webenv.actions import Action, ActionParseError, parse_action
 
-_PHRASE = re.compile(re.escape(ACTION_PHRASE).replace(r"\ ", r"\s+") + r"\s*:?", re.I)
+_PHRASE = re.compile(r"[*_]*" + re.escape(ACTION_PHRASE).replace(r"\ ", r"\s+") + r"[*_]*\s*:?[*_]*", re.I)
 _FENCE = re.compile(r"```|'''")
 _INLINE = re.compile(r"^`([^`\n]+)`")
 _TAG = re.compile(r"[A-Za-z0-9_+-]{1,20}")

@@ -1,11 +1,14 @@
 """Reply parsing: the expected format, the variants real models write, and garbage that must not parse."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from policies.errors import ParseError
 from policies.parsing import parse_reply
 from policies.student_prompt import ACTION_PHRASE, student_target
 from policies.teacher_prompt import reply_text
+from webenv.actions import parse_action
 
 P = ACTION_PHRASE
 
@@ -28,6 +31,9 @@ VARIANTS = [
     # single backticks, and a bare action after the phrase, with a full stop
     (f"Search.\n{P} `click [20]`.", "Search.", "click [20]"),
     (f"Search.\n{P}:\nclick [20].", "Search.", "click [20]"),
+    # the phrase in markdown bold, the colon inside or outside
+    (f"Pick it.\n**{P}:**\n```click [13]```", "Pick it.", "click [13]"),
+    (f"Pick it.\n**{P}**: ```click [13]```", "Pick it.", "click [13]"),
     # extra text after the action
     (f"Tick pets.\n{P}:\n```click [24]```\nAfter this I will pick the type of place.", "Tick pets.", "click [24]"),
     # no phrase: one fenced block
@@ -87,3 +93,15 @@ def test_both_prompt_targets_round_trip(action):
 def test_last_phrase_wins_when_the_model_restates_it():
     reply = f"I said {P} ```click [1]``` before, but the page changed.\n{P}:\n```click [2]```"
     assert parse_reply(reply).action_text == "click [2]"
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(alphabet=st.characters(codec="utf-8"), max_size=300)
+       | st.lists(st.sampled_from(["```", "'''", "`", P, ":", "click", "[", "]", "12", "\n", " ", "stop", "type",
+                                   "go_back", "**"]), max_size=30).map("".join))
+def test_any_text_parses_or_raises_parse_error_only(text):
+    try:
+        parsed = parse_reply(text)
+    except ParseError:
+        return
+    assert parse_action(parsed.action_text) == parsed.action  # what comes back is always in the grammar
