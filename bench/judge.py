@@ -5,7 +5,9 @@ help), the same through `VerdictCache` with pages repeating as agents repeat
 them, and the oracle judge (a floor: dictionary lookups only). The target is
 >= 5,000 step-verdicts/s for the rule judge on distinct pages.
 
-    .venv/bin/python -m bench.judge
+    .venv/bin/python -m bench.judge               # synthetic pages
+    .venv/bin/python -m bench.judge RUN [RUN...]  # also real steps of collected runs (offline web): speed and
+                                                  # agreement with the oracle per constraint kind
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import asyncio
 import os
 import random
+import sys
 import time
 
 from judge.oracle import OracleJudge
@@ -82,5 +85,27 @@ def main() -> None:
     print(f"oracle judge (floor)           : {oracle_rate:8.0f} step-verdicts/s ({oracle_rate / rule_rate:.2f}x)")
 
 
+def real_runs(runs: list[str]) -> None:
+    """Rule-judge speed on the real steps of collected runs, and its agreement with the oracle there."""
+    from judge.metrics import judge_accuracy
+    from rollwright.store import RunStore
+
+    pairs = [(tr, i) for run in runs for tr in RunStore(run).iter_records("trajectories") for i in range(len(tr.steps))]
+    rule, oracle = RuleJudge(), OracleJudge()
+    loop = asyncio.new_event_loop()
+    rate = _rate(lambda p: rule.judge_sync(p[0].task, p[0].steps[p[1]], p[0].steps[:p[1]]), pairs, 3)
+    mine = [rule.judge_sync(tr.task, tr.steps[i], tr.steps[:i]).model_copy(update={"traj_id": tr.traj_id}) for tr, i in pairs]
+    truth = [loop.run_until_complete(oracle.judge(tr.task, tr.steps[i], [])).model_copy(update={"traj_id": tr.traj_id})
+             for tr, i in pairs]
+    acc = judge_accuracy(mine, truth)
+    ntraj = len({tr.traj_id for tr, _ in pairs})
+    print(f"real steps: {len(pairs)} from {ntraj} trajectories; rule judge {rate:8.0f} step-verdicts/s")
+    for kind, r in acc.items():
+        if kind != "mistakes":
+            print(f"  {kind:12s} n={r['n']:5d} accuracy vs oracle {100 * r['accuracy']:.1f}%")
+
+
 if __name__ == "__main__":
     main()
+    if sys.argv[1:]:
+        real_runs(sys.argv[1:])
