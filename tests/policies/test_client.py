@@ -121,6 +121,14 @@ async def test_concurrency_limit_caps_requests_in_flight_at_the_server():
         await wide.aclose()
 
 
+async def test_a_server_that_never_answers_times_out_and_is_retried():
+    with SlowLLM(2.0) as llm:  # longer than the timeout, short enough for a quick shutdown
+        async with ChatClient(llm.url, "m", timeout_s=0.3, max_retries=1, backoff_s=0.01) as client:
+            with pytest.raises(ServerUnavailable, match="unavailable after 2 attempts.*Timeout"):
+                await client.chat(MSG)
+        assert llm.peak >= 1
+
+
 async def test_connection_refused_retries_then_one_clear_error():
     client = ChatClient("http://127.0.0.1:9", "m", max_retries=2, backoff_s=0.01)
     with pytest.raises(ServerUnavailable) as e:
