@@ -157,7 +157,7 @@ class EpisodeRunner:
         session = await asyncio.wait_for(
             self.browser.new_session(ep.task.start_url, policy=self._url_policy(),
                                      extra_headers={"X-Rollwright-Session": tid}),
-            self.spec.step_timeout_s)
+            max(self.spec.step_timeout_s, 60.0))  # a fresh context and first load: a deadline of its own
         guarded = GuardedSession(session, self.spec.step_timeout_s, self.spec.blocked_after)
         try:
             traj = await asyncio.wait_for(

@@ -61,8 +61,10 @@ class WalkSite:
     def info(self) -> dict[str, Any]:
         return {"port": self.port, "host_map": {HOST: "127.0.0.1"}, "hosts": [HOST], "oracle_url": None}
 
-    def tasks(self, n: int, pages: int = 3, path: str = "/") -> list[Task]:
-        return [Task(task_id=f"walk-{i:04d}", site="walk", start_url=f"http://{HOST}:{self.port}{path}?pages={pages}",
+    def tasks(self, n: int, pages: int = 3, path: str = "/", delay: float | None = None, prefix: str = "walk"
+              ) -> list[Task]:
+        q = f"?pages={pages}" + (f"&delay={delay}" if delay is not None else "")
+        return [Task(task_id=f"{prefix}-{i:04d}", site="walk", start_url=f"http://{HOST}:{self.port}{path}{q}",
                      intent=f"walk to the end ({i})", source="user") for i in range(n)]
 
 
@@ -89,16 +91,20 @@ class WalkPolicy:
     name = "walk"
 
     def __init__(self, crash_at: int | None = None, die_at: int | None = None, marker: str | None = None,
-                 delay_s: float = 0.0) -> None:
+                 delay_s: float = 0.0, crashes: int = 1) -> None:
         self.crash_at, self.die_at, self.marker, self.delay_s = crash_at, die_at, marker, delay_s
+        self.crashes = crashes
 
     async def act(self, task: Task, observation: Any, history: list) -> Decision:
         import asyncio
 
-        if self.delay_s:
-            await asyncio.sleep(self.delay_s)
+        m = re.search(r"[?&]delay=([0-9.]+)", task.start_url)  # a task may ask for a slow agent
+        delay = float(m.group(1)) if m else self.delay_s
+        if delay:
+            await asyncio.sleep(delay)
         t = len(history)
-        if self.crash_at is not None and t == self.crash_at and _once(self.marker):
+        if self.crash_at is not None and t == self.crash_at and any(
+                _once(f"{self.marker}.{i}") for i in range(self.crashes)):
             _kill_my_chromium()
             await asyncio.sleep(0.5)
         if self.die_at is not None and t == self.die_at and _once(self.marker):

@@ -20,45 +20,37 @@ def _run(site, out, tasks, options=None, **kw):
 
 
 @pytest.mark.slow
-def test_browser_crash_retries_episode_as_next_attempt(ray_session, walk_site, tmp_path):
-    tasks = walk_site.tasks(4, pages=3)
-    summary, trajs = _run(walk_site, tmp_path / "r", tasks, {"crash_at": 1, "marker": str(tmp_path / "crash")})
-    assert sorted(trajs) == [t.task_id for t in tasks]  # one record per task, none lost, none twice
-    assert all(t.status == "stopped" for t in trajs.values())
-    assert summary["crashes"] >= 1 and any(t.attempt == 1 for t in trajs.values())
-
-
-@pytest.mark.slow
-def test_crash_after_last_attempt_records_error(ray_session, walk_site, tmp_path):
-    tasks = walk_site.tasks(2, pages=3)
-    summary, trajs = _run(walk_site, tmp_path / "r", tasks, {"crash_at": 1, "marker": str(tmp_path / "crash")},
-                          concurrency=1, per_pool=1, faults={"max_attempts": 1})
-    statuses = sorted((t.status, t.end_reason) for t in trajs.values())
-    assert statuses == [("error", "crash"), ("stopped", "stop")]
-    assert "crash" in next(t.error for t in trajs.values() if t.status == "error")
+def test_browser_crash_retries_as_next_attempt_then_records_error(ray_session, walk_site, tmp_path):
+    # one episode at a time, three crashes in all, two attempts each: the first episode crashes twice
+    # (status error), the second once (retried as attempt 1), the third never.
+    tasks = walk_site.tasks(3, pages=2)
+    summary, trajs = _run(walk_site, tmp_path / "r", tasks,
+                          {"crash_at": 1, "marker": str(tmp_path / "crash"), "crashes": 3},
+                          concurrency=1, per_pool=1, faults={"max_attempts": 2})
+    got = [(trajs[t.task_id].status, trajs[t.task_id].end_reason, trajs[t.task_id].attempt) for t in tasks]
+    assert got == [("error", "crash", 1), ("stopped", "stop", 1), ("stopped", "stop", 0)]
+    assert "browser crashed" in trajs[tasks[0].task_id].error and summary["crashes"] == 3
 
 
 @pytest.mark.slow
 def test_dead_actor_is_restarted_and_its_episodes_retried(ray_session, walk_site, tmp_path):
     tasks = walk_site.tasks(4, pages=2)
     summary, trajs = _run(walk_site, tmp_path / "r", tasks, {"die_at": 1, "marker": str(tmp_path / "die")})
-    assert sorted(trajs) == [t.task_id for t in tasks]
+    assert sorted(trajs) == [t.task_id for t in tasks]  # one record per task, none lost, none twice
     assert all(t.status == "stopped" and t.attempt == 0 for t in trajs.values())
     assert summary["actor_retries"] >= 1
 
 
 @pytest.mark.slow
 def test_botcheck_ends_blocked_and_deadlines_end_in_error(ray_session, walk_site, tmp_path):
-    bot = walk_site.tasks(1, path="/bot")
-    _, trajs = _run(walk_site, tmp_path / "b", bot, faults={"blocked_after": 2})
-    (t,) = trajs.values()
-    assert (t.status, t.end_reason) == ("blocked", "botcheck")
-
-    slow = walk_site.tasks(2, pages=20)
-    _, trajs = _run(walk_site, tmp_path / "s", slow[:1], {"delay_s": 1.5}, faults={"step_timeout_s": 0.5})
-    (t,) = trajs.values()
-    assert t.status == "error" and "took longer" in t.error
-    _, trajs = _run(walk_site, tmp_path / "e", slow[1:], {"delay_s": 0.3}, max_steps=30,
-                    faults={"episode_timeout_s": 1.5})
-    (t,) = trajs.values()
-    assert (t.status, t.end_reason) == ("error", "episode_timeout")
+    bot = walk_site.tasks(1, path="/bot", prefix="bot")[0]
+    slow_step = walk_site.tasks(1, pages=3, delay=4.0, prefix="slowstep")[0]
+    slow_episode = walk_site.tasks(1, pages=40, delay=0.3, prefix="slowepisode")[0]
+    fine = walk_site.tasks(1, pages=1, prefix="fine")[0]
+    _, trajs = _run(walk_site, tmp_path / "b", [bot, slow_step, slow_episode, fine], concurrency=4, per_pool=4,
+                    max_steps=50, faults={"blocked_after": 2, "step_timeout_s": 2.0, "episode_timeout_s": 8.0})
+    assert (trajs[bot.task_id].status, trajs[bot.task_id].end_reason) == ("blocked", "botcheck")
+    t = trajs[slow_step.task_id]
+    assert t.status == "error" and "took longer than 2s" in t.error
+    assert (trajs[slow_episode.task_id].status, trajs[slow_episode.task_id].end_reason) == ("error", "episode_timeout")
+    assert trajs[fine.task_id].status == "stopped"

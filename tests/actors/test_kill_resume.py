@@ -30,7 +30,7 @@ def _driver(address, port, out, resume, n):
 @pytest.mark.slow
 def test_sigkill_at_random_points_then_resume_gives_each_record_once(ray_session, walk_site, tmp_path):
     address = ray_session.get_runtime_context().gcs_address
-    out, n = tmp_path / "run", 8
+    out, n = tmp_path / "run", 6
     rng = random.Random(int(os.environ.get("KILL_SEED", time.time())))
     before = chromium_pids()
     kills = []

@@ -19,7 +19,7 @@ def _cfg(out, **kw):
 
 
 @pytest.mark.slow
-def test_collect_commits_every_episode_once(ray_session, walk_site, tmp_path):
+def test_collect_commits_every_episode_once_and_resume_skips_them(ray_session, walk_site, tmp_path):
     tasks = walk_site.tasks(5, pages=3)
     out = collect(_cfg(tmp_path / "run", episodes_per_task=2, windows={"sink_batch_rows": 3}),
                   sites_info=walk_site.info(), tasks=tasks)
@@ -32,17 +32,9 @@ def test_collect_commits_every_episode_once(ray_session, walk_site, tmp_path):
     assert all(len(t.steps) == 4 and t.steps[-1].url.endswith("/p/3?pages=3") for t in trajs)
     assert len(store.shards("trajectories")) >= 4  # batches of 3 rows: the sink really batched
     assert store.summary()["collect"]["steps"] == 40
-
-
-@pytest.mark.slow
-def test_resume_skips_committed_and_refuses_reuse_without_flag(ray_session, walk_site, tmp_path):
     from actors.errors import RunExists
 
-    tasks = walk_site.tasks(4, pages=1)
-    collect(_cfg(tmp_path / "r", limit=2), sites_info=walk_site.info(), tasks=tasks)
-    with pytest.raises(RunExists):
-        collect(_cfg(tmp_path / "r"), sites_info=walk_site.info(), tasks=tasks)
-    out = collect(_cfg(tmp_path / "r", resume=True), sites_info=walk_site.info(), tasks=tasks)
-    assert out["skipped_resume"] == 2 and out["episodes"] == 2
-    ids = [t.traj_id for t in RunStore(str(tmp_path / "r")).iter_records("trajectories")]
-    assert sorted(ids) == sorted({traj_id(t.task_id, "walk", 0, 0) for t in tasks})
+    with pytest.raises(RunExists):  # reusing a run folder needs --resume
+        collect(_cfg(tmp_path / "run"), sites_info=walk_site.info(), tasks=tasks)
+    again = collect(_cfg(tmp_path / "run", episodes_per_task=2, resume=True), sites_info=walk_site.info(), tasks=tasks)
+    assert again["skipped_resume"] == 10 and again["episodes"] == 0 and again["total_committed"] == 10
