@@ -2,9 +2,11 @@
 
 Why here and plain: the pipeline puts each server in a Ray actor that owns a
 ServerProcess; laptops and tests use it directly. The process gets its own
-process group (so `vllm serve`'s workers die with it) and its output goes to a
-log file (a pipe nobody reads would fill and stall the server); failures quote
-the log's tail.
+process group (so `vllm serve`'s workers die with it), is told by the kernel
+to exit when its owner dies (Linux PR_SET_PDEATHSIG: a killed test run or a
+dead actor leaves no orphan holding a GPU), and its output goes to a log file
+(a pipe nobody reads would fill and stall the server); failures quote the
+log's tail.
 
     with ServerProcess(HfServeSpec(path=model_dir)) as server:   # starts and waits for /health
         client = server.client(max_concurrency=4)
@@ -12,10 +14,12 @@ the log's tail.
 
 from __future__ import annotations
 
+import ctypes
 import os
 import signal
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -26,6 +30,14 @@ from policies.client import ChatClient
 from policies.errors import ServerUnavailable
 from policies.pool import ServerPool
 from policies.specs import HfServeSpec, LaunchSpec, UrlSpec
+
+
+def _die_with_parent() -> None:
+    """Runs in the child before exec: SIGTERM it when the process that started it exits (Linux only)."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
+    except OSError:
+        pass
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -80,7 +92,8 @@ class ServerProcess:
         log = open(self.log_path, "ab")
         try:
             self._proc = subprocess.Popen(self.command(), stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                          env=self.env, start_new_session=True)
+                                          env=self.env, start_new_session=True,
+                                          preexec_fn=_die_with_parent if sys.platform == "linux" else None)
         except OSError as e:
             raise ServerUnavailable(f"could not start {self.command()[0]}: {e}") from None
         finally:

@@ -15,10 +15,12 @@ from policies.specs import HfServeSpec
 from tests.support.tiny_model import build_tiny_model
 
 KILLS_SERVER = "test_real_server_killed_mid_run"
+NEEDS_SERVER = pytest.StashKey[bool]()
 
 
 def pytest_collection_modifyitems(config, items):
-    """Move the server-killing test just after the last other policies test; nothing else moves."""
+    """Note whether any test needs the server; move the server-killing test after the last other policies test."""
+    config.stash[NEEDS_SERVER] = any("hf_server" in getattr(it, "fixturenames", ()) for it in items)
     killers = [it for it in items if it.nodeid.startswith("tests/policies/") and KILLS_SERVER in it.name]
     if not killers:
         return
@@ -38,9 +40,14 @@ def tiny_model():
 
 
 @pytest.fixture(scope="session", autouse=True)
-def _hf_server_booting(tiny_model):
-    """Started (not awaited) when the session begins, so its ~10-30 s boot overlaps the quick tests."""
-    server = ServerProcess(HfServeSpec(path=str(tiny_model), max_model_len=2048), startup_timeout_s=240)
+def _hf_server_booting(request):
+    """Started (not awaited) when the session begins, so its ~10-30 s boot overlaps the quick tests;
+    not at all when no collected test needs it."""
+    if not request.config.stash.get(NEEDS_SERVER, False):
+        yield None
+        return
+    model = request.getfixturevalue("tiny_model")
+    server = ServerProcess(HfServeSpec(path=str(model), max_model_len=2048), startup_timeout_s=240)
     server.start(wait=False)
     try:
         yield server

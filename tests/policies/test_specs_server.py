@@ -91,3 +91,27 @@ def test_a_server_that_exits_while_starting_reports_its_log(tmp_path):
     with pytest.raises(ServerUnavailable, match="exited with code 3.*bad weights"):
         server.start()
     server.stop()
+
+
+def test_the_server_dies_with_the_process_that_started_it(tmp_path):
+    # a parent (think: a test run killed by a timeout) starts a server and is SIGKILLed: no orphan remains
+    import os
+    import signal
+    import subprocess
+    import time
+
+    import psutil
+
+    code = ("import sys, time; sys.path.insert(0, '.');"
+            "from tests.policies.test_specs_server import EchoSpec; from policies.server import ServerProcess;"
+            f"s = ServerProcess(EchoSpec(path='echo'), log_path={str(tmp_path / 'o.log')!r}, env={{'PYTHONPATH': '.'}});"
+            "s.start(); print(s.pid, flush=True); time.sleep(60)")
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    assert psutil.pid_exists(child)
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    deadline = time.time() + 10
+    while time.time() < deadline and psutil.pid_exists(child) and psutil.Process(child).status() != "zombie":
+        time.sleep(0.1)
+    assert not psutil.pid_exists(child) or psutil.Process(child).status() == "zombie"
