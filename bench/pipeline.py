@@ -1,0 +1,231 @@
+"""Pipeline benchmarks, measured side by side in one run.
+
+1. steps/s of the scripted teacher through Ray (collect: browser-pool actor,
+   sink) against the same episodes in a plain single-process asyncio loop
+   (the same EpisodeRunner, no Ray); both against one sites process, both
+   timed after Chromium is up. Screenshots off.
+2. peak memory (PSS of the whole process tree: driver, raylet, actors,
+   Chromium) of a collect over 1,000 tasks against 100 (a policy that stops
+   at once, so the run is about the pipeline's own bookkeeping).
+3. memory per concurrent episode: Chromium's PSS with 8 sessions open
+   against 1.
+
+    .venv/bin/python -m bench.pipeline [--tasks 24] [--concurrency 4] [--big 1000] [--small 100]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+class StopPolicy:
+    """Stops at the first observation: an episode is one page load and one observation."""
+
+    name = "stop"
+
+    async def act(self, task: Any, observation: Any, history: list) -> Any:
+        from policies.base import Decision
+
+        return Decision(action="stop [bench]", reasoning="")
+
+
+def make_stop_policy(**_: Any) -> StopPolicy:
+    return StopPolicy()
+
+
+# ---------------------------------------------------------------- sites in their own process
+def start_sites() -> tuple[subprocess.Popen, dict[str, Any]]:
+    code = ("import json,sys,time\nfrom sites.server import SitesServer\ns=SitesServer(port=0,oracle_port=0).start()\n"
+            "print(json.dumps({'port':s.port,'host_map':s.host_map(),'hosts':s.hosts(),'oracle_url':s.oracle_url}),"
+            "flush=True)\nsys.stdin.read()\n")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+                            cwd=ROOT)
+    return proc, json.loads(proc.stdout.readline())
+
+
+def _tasks(spec: str, port: int) -> list[Any]:
+    from actors.resources import _with_port
+    from tasks.sets import load_tasks
+
+    return _with_port(load_tasks(spec, port=port), port)
+
+
+# ---------------------------------------------------------------- 1. Ray vs plain loop
+async def plain_loop(tasks: list[Any], info: dict[str, Any], concurrency: int, max_steps: int) -> dict[str, Any]:
+    from actors.episode import EpisodeRunner
+    from actors.policy_factory import build_policy
+    from actors.specs import EpisodeSpec, PolicySpec, PoolSpec
+
+    spec = PoolSpec(policy=PolicySpec(kind="scripted"), host_map=info["host_map"], hosts=info["hosts"],
+                    oracle_url=info["oracle_url"], max_steps=max_steps)
+    runner = EpisodeRunner(spec, build_policy(spec.policy))
+    await runner.start()
+    sem = asyncio.Semaphore(concurrency)
+    steps = 0
+
+    async def one(task: Any) -> None:
+        nonlocal steps
+        async with sem:
+            traj, _ = await runner.run(EpisodeSpec(task=task))
+            steps += len(traj.steps)
+
+    t0 = time.monotonic()
+    await asyncio.gather(*(one(t) for t in tasks))
+    wall = time.monotonic() - t0
+    await runner.close()
+    return {"steps": steps, "wall_s": wall, "steps_per_s": steps / wall}
+
+
+def ray_collect(tasks: list[Any], info: dict[str, Any], concurrency: int, max_steps: int, out: str) -> dict[str, Any]:
+    from actors.pipeline import collect
+    from rollwright.config import CollectConfig
+
+    cfg = CollectConfig(tasks="bench", policy="scripted", out=out, concurrency=concurrency, per_pool=concurrency,
+                        max_steps=max_steps, progress="off")
+    s = collect(cfg, sites_info=info, tasks=tasks)
+    return {"steps": s["steps"], "wall_s": s["wall_s"], "steps_per_s": s["steps"] / s["wall_s"]}
+
+
+# ---------------------------------------------------------------- 2. memory, 1,000 tasks vs 100
+def tree_pss(pid: int) -> int:
+    import psutil
+
+    total = 0
+    try:
+        procs = [psutil.Process(pid), *psutil.Process(pid).children(recursive=True)]
+    except psutil.Error:
+        return 0
+    for p in procs:
+        try:
+            total += p.memory_full_info().pss
+        except psutil.Error:
+            pass
+    return total
+
+
+def peak_collect_pss(n: int, port_info: dict[str, Any], concurrency: int) -> dict[str, Any]:
+    """A collect in its own process (with its own local Ray); PSS of its tree sampled every 0.5 s."""
+    out = tempfile.mkdtemp(prefix=f"rw-bench-{n}-")
+    code = ("import json,sys\nsys.path.insert(0,%r)\nfrom bench.pipeline import _child_collect\n"
+            "_child_collect(%d, json.loads(sys.argv[1]), %r, %d)\n") % (str(ROOT), n, out, concurrency)
+    proc = subprocess.Popen([sys.executable, "-c", code, json.dumps(port_info)], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    peak, samples = 0, []
+    stop = threading.Event()
+
+    def sample() -> None:
+        nonlocal peak
+        while not stop.is_set():
+            v = tree_pss(proc.pid)
+            samples.append(v)
+            peak = max(peak, v)
+            time.sleep(0.5)
+
+    th = threading.Thread(target=sample, daemon=True)
+    th.start()
+    log, _ = proc.communicate(timeout=3600)
+    stop.set()
+    th.join()
+    if proc.returncode != 0:
+        raise RuntimeError(log[-2000:])
+    summary = json.loads(log.strip().splitlines()[-1])
+    return {"tasks": n, "peak_pss_mib": peak / 2**20, "episodes": summary["episodes"], "wall_s": summary["wall_s"]}
+
+
+def _child_collect(n: int, info: dict[str, Any], out: str, concurrency: int) -> None:
+    from actors.pipeline import collect
+    from rollwright.config import CollectConfig
+
+    tasks = _tasks(f"generated:{n}:7", info["port"])[:n]
+    cfg = CollectConfig(tasks="bench", policy="bench.pipeline:make_stop_policy", out=out, concurrency=concurrency,
+                        per_pool=concurrency, max_steps=2, progress="off")
+    s = collect(cfg, sites_info=info, tasks=tasks)
+    print(json.dumps(s), flush=True)
+
+
+# ---------------------------------------------------------------- 3. memory per concurrent episode
+async def per_episode_pss(info: dict[str, Any], start_urls: list[str], k: int = 8) -> dict[str, Any]:
+    import psutil
+
+    from webenv import Browser, UrlPolicy
+
+    def chromium_pss(browser: Any) -> int:
+        root = psutil.Process(browser.pid)
+        return sum(p.memory_full_info().pss for p in [root, *root.children(recursive=True)])
+
+    async with Browser.launch(headless=True, host_map=info["host_map"]) as browser:
+        pol = UrlPolicy.offline(info["hosts"])
+        one = await browser.new_session(start_urls[0], policy=pol)
+        await one.observe()
+        await asyncio.sleep(1.0)
+        base = chromium_pss(browser)
+        more = []
+        for url in start_urls[1:k]:
+            s = await browser.new_session(url, policy=pol)
+            await s.observe()
+            more.append(s)
+        await asyncio.sleep(1.0)
+        full = chromium_pss(browser)
+        for s in [one, *more]:
+            await s.close()
+    return {"pss_1_mib": base / 2**20, f"pss_{k}_mib": full / 2**20, "per_episode_mib": (full - base) / 2**20 / (k - 1)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tasks", type=int, default=24)
+    ap.add_argument("--concurrency", type=int, default=4)
+    ap.add_argument("--max-steps", type=int, default=30)
+    ap.add_argument("--big", type=int, default=1000)
+    ap.add_argument("--small", type=int, default=100)
+    ap.add_argument("--skip-memory", action="store_true")
+    a = ap.parse_args(argv)
+    os.chdir(ROOT)
+    from actors.runtime import init_ray
+
+    sites, info = start_sites()
+    try:
+        tasks = _tasks(f"generated:{a.tasks}:3", info["port"])
+        plain = asyncio.run(plain_loop(tasks, info, a.concurrency, a.max_steps))
+        init_ray(None)
+        with tempfile.TemporaryDirectory(prefix="rw-bench-") as out:
+            viaray = ray_collect(tasks, info, a.concurrency, a.max_steps, out)
+        import ray
+
+        ray.shutdown()
+        res: dict[str, Any] = {"plain": plain, "ray": viaray, "ratio": viaray["steps_per_s"] / plain["steps_per_s"]}
+        print(f"steps/s  ray {viaray['steps_per_s']:.2f}  plain asyncio {plain['steps_per_s']:.2f}  "
+              f"ratio {res['ratio']:.2f}  ({plain['steps']} steps, {a.tasks} tasks, concurrency {a.concurrency})",
+              flush=True)
+        if not a.skip_memory:
+            per = asyncio.run(per_episode_pss(info, [t.start_url for t in tasks], 8))
+            res["per_episode"] = per
+            print(f"chromium PSS  1 session {per['pss_1_mib']:.0f} MiB, 8 sessions {per['pss_8_mib']:.0f} MiB: "
+                  f"{per['per_episode_mib']:.1f} MiB per concurrent episode", flush=True)
+            small = peak_collect_pss(a.small, info, 8)
+            big = peak_collect_pss(a.big, info, 8)
+            res["memory"] = {"small": small, "big": big, "ratio": big["peak_pss_mib"] / small["peak_pss_mib"]}
+            print(f"peak PSS  {a.small} tasks {small['peak_pss_mib']:.0f} MiB  {a.big} tasks {big['peak_pss_mib']:.0f} "
+                  f"MiB  ratio {res['memory']['ratio']:.3f}", flush=True)
+        print(json.dumps(res))
+    finally:
+        sites.stdin.close()
+        sites.terminate()
+        sites.wait(timeout=10)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
