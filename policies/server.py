@@ -21,7 +21,9 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
@@ -38,6 +40,20 @@ def _die_with_parent() -> None:
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
     except OSError:
         pass
+
+
+_launcher: ThreadPoolExecutor | None = None
+_launcher_lock = threading.Lock()
+
+
+def _spawn(cmd: list[str], **kwargs) -> subprocess.Popen:
+    """Popen from one thread that lives as long as this process: the kernel's parent-death signal fires
+    when the *thread* that forked exits, so forking from a short-lived thread would kill the server."""
+    global _launcher
+    with _launcher_lock:
+        if _launcher is None:
+            _launcher = ThreadPoolExecutor(1, thread_name_prefix="rollwright-server-launcher")
+    return _launcher.submit(subprocess.Popen, cmd, **kwargs).result()
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -91,7 +107,7 @@ class ServerProcess:
             return
         log = open(self.log_path, "ab")
         try:
-            self._proc = subprocess.Popen(self.command(), stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            self._proc = _spawn(self.command(), stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                           env=self.env, start_new_session=True,
                                           preexec_fn=_die_with_parent if sys.platform == "linux" else None)
         except OSError as e:

@@ -115,3 +115,18 @@ def test_the_server_dies_with_the_process_that_started_it(tmp_path):
     while time.time() < deadline and psutil.pid_exists(child) and psutil.Process(child).status() != "zombie":
         time.sleep(0.1)
     assert not psutil.pid_exists(child) or psutil.Process(child).status() == "zombie"
+
+
+def test_a_server_started_from_a_short_lived_thread_outlives_the_thread(tmp_path):
+    import threading
+    import time
+
+    server = ServerProcess(EchoSpec(path="echo"), log_path=tmp_path / "t.log", env={"PYTHONPATH": "."})
+    starter = threading.Thread(target=server.start)
+    starter.start()
+    starter.join()
+    try:
+        time.sleep(1.0)  # a parent-death signal tied to the starting thread would have fired by now
+        assert server.alive() and server.healthy()
+    finally:
+        server.stop()
