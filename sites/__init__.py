@@ -1,1 +1,10 @@
-"""The offline booking web: one ASGI app serving 20 booking sites from a seeded SQLite inventory, and the state oracle that grades judges."""
+"""The offline booking web: one ASGI app serving 20 booking sites from a seeded SQLite inventory, and the state oracle that grades judges.
+
+Public API (others code against it):
+- `sites.catalog`: SITES, SiteSpec, site_by_name, site_by_host, hosts, start_url, sites_selling.
+- `sites.inventory`: build_inventory, cached_inventory, Inventory (queries documented in its docstring).
+- `sites.server`: SitesServer (start/stop, context manager, async with, run_forever, host_map, start_url,
+  oracle_url, inject_fault); `sites.context.BENCHMARK_REALISM` for benchmark rates.
+- `sites.oracle`: OracleStore, OracleClient, SESSION_HEADER; PageState semantics in its docstring.
+- `sites.models`: City, Listing, Itinerary, BusTrip, RouteOption, AMENITIES, CABIN_CLASSES, RENTAL_TYPES.
+"""

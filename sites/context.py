@@ -42,6 +42,10 @@ class Realism:
     seed: int = 0
 
 
+BENCHMARK_REALISM = {"bot_rate": 0.02, "slow_rate": 0.05, "slow_s": 1.5}
+"""Small real-life rates for benchmark runs: `SitesServer(**BENCHMARK_REALISM)` (tests keep zeros)."""
+
+
 class Faults:
     """Faults on demand: the next `count` page requests of a site fail ("error": HTTP 500) or hang ("hang")."""
 
@@ -77,7 +81,10 @@ class Faults:
 def make_env() -> Environment:
     env = Environment(loader=FileSystemLoader(HERE / "templates"), autoescape=select_autoescape(["html", "j2"]),
                       auto_reload=False, cache_size=400, trim_blocks=True, lstrip_blocks=True)
-    env.globals.update(amenity_label=AMENITY_LABELS, hm=fmt_minutes, dur=fmt_duration)
+    from markupsafe import Markup
+
+    ages = '<option value="">Age</option>' + "".join(f'<option value="{a}">{a}</option>' for a in range(18))
+    env.globals.update(amenity_label=AMENITY_LABELS, hm=fmt_minutes, dur=fmt_duration, age_options=Markup(ages))
     env.filters["money"] = lambda v: f"${v:,.0f}" if v is not None else ""
     env.filters["longdate"] = lambda d: f"{d:%A}, {d:%B} {d.day}, {d.year}" if d else ""
     env.filters["shortdate"] = lambda d: f"{d:%a}, {d:%b} {d.day}" if d else ""

@@ -76,6 +76,7 @@ class Inventory:
         self._airlines = {r[0]: r[1] for r in self._db().execute("SELECT code, name FROM airlines")}
         self._airline_code = {v.lower(): k for k, v in self._airlines.items()}
         # per-instance caches (lru_cache on methods would pin instances for the process's life)
+        self._stay_cities: dict[str, list[City]] = {}
         self._stays_cache = lru_cache(maxsize=2048)(self._search_stays)
         self._flights_cache = lru_cache(maxsize=1024)(self._search_flights)
 
@@ -170,9 +171,11 @@ class Inventory:
                        available=available)
 
     def stay_cities(self, site: str) -> list[City]:
-        bit = SITE_BIT[site]
-        ids = [r[0] for r in self._db().execute("SELECT DISTINCT city_id FROM properties WHERE sites & ?", (bit,))]
-        return sorted((self._cities[i] for i in ids), key=lambda c: c.name)
+        if site not in self._stay_cities:
+            bit = SITE_BIT[site]
+            ids = [r[0] for r in self._db().execute("SELECT DISTINCT city_id FROM properties WHERE sites & ?", (bit,))]
+            self._stay_cities[site] = sorted((self._cities[i] for i in ids), key=lambda c: c.name)
+        return list(self._stay_cities[site])
 
     def _blocked_ids(self, ids: list[int], checkin: date, checkout: date) -> set[int]:
         if not ids:
@@ -272,6 +275,8 @@ class Inventory:
                 its.append(_itin(o, None, cabin, passengers))
                 continue
             same = sorted((r for r in rets if r.airline_code == o.airline_code), key=lambda r: r.price)[:2]
+            if not same:  # no return on this airline: offer the cheapest mixed-carrier returns
+                same = sorted(rets, key=lambda r: r.price)[:2]
             its += [_itin(o, r, cabin, passengers) for r in same]
         its = [i for i in its if _flight_matches(i, f)]
         key = {"duration": lambda i: (i.out.dur_min, i.price), "departure": lambda i: (i.out.dep_min, i.price)}
@@ -374,7 +379,7 @@ def _flight_matches(i: Itinerary, f: dict) -> bool:
     if stops is not None and i.stops > (0 if stops in ("nonstop", 0, "0") else int(str(stops)[0])):
         return False
     al = f.get("airline")
-    if al and i.out.airline not in ({al} if isinstance(al, str) else set(al)):
+    if al and not {i.out.airline, *([i.ret.airline] if i.ret else [])} <= ({al} if isinstance(al, str) else set(al)):
         return False
     if f.get("max_price") is not None and i.price > float(f["max_price"]):
         return False

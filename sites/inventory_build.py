@@ -27,7 +27,7 @@ from sites.catalog import SITES
 from sites.geo_data import city_rows
 from sites.names import airline_table, hotel_name, rental_name
 
-VERSION = 3
+VERSION = 5
 HORIZON_DAYS = 400
 SITE_BIT = {s.name: 1 << i for i, s in enumerate(SITES)}
 ISLANDS = {"Honolulu", "Santorini", "Palma", "Reykjavik", "Bali"}
@@ -182,16 +182,18 @@ def _rentals(seed: int, c: dict, start_id: int) -> list[tuple]:
     return rows
 
 
-def _blocked(seed: int, pid: int, kind: str, today: date) -> list[tuple]:
+def _blocked(seed: int, pid: int, kind: str, days: list[str]) -> list[tuple]:
+    """Booked ranges of one property; `days[i]` is the ISO date i days after today."""
     r = _rng(seed, "blocked", pid)
     occupancy = 0.08 if kind == "hotel" else 0.3
-    out, d = [], r.randint(0, 10)
+    rand = r.random  # plain random() calls: randint is ten times slower, and this runs ~500k times
+    out, d = [], int(rand() * 11)
     while d < HORIZON_DAYS:
-        if r.random() < occupancy:
-            n = r.randint(2, 7)
-            out.append((pid, (today + timedelta(d)).isoformat(), (today + timedelta(d + n)).isoformat()))
+        if rand() < occupancy:
+            n = 2 + int(rand() * 6)
+            out.append((pid, days[d], days[d + n]))
             d += n
-        d += r.randint(1, 6)
+        d += 1 + int(rand() * 6)
     return out
 
 
@@ -222,11 +224,12 @@ def build_inventory(path: str | Path, seed: int = 0, today: date | None = None) 
     db.executemany("INSERT INTO aliases VALUES (?,?)", sorted(alias_rows.items()))
     db.executemany("INSERT INTO airlines VALUES (?,?,?,?)", airline_table())
     props, blocked = [], []
+    days = [(today + timedelta(i)).isoformat() for i in range(HORIZON_DAYS + 10)]
     for c in cities:
         base = c["id"] * 1000
         for row in _hotels(seed, c, base + 1) + _rentals(seed, c, base + 500):
             props.append(row)
-            blocked += _blocked(seed, row[0], row[4], today)
+            blocked += _blocked(seed, row[0], row[4], days)
     db.executemany(f"INSERT INTO properties VALUES ({','.join('?' * 19)})", props)
     db.executemany("INSERT INTO blocked VALUES (?,?,?)", blocked)
     db.executemany(f"INSERT INTO flights VALUES ({','.join('?' * 13)})", flight_rows(seed, cities))

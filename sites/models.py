@@ -145,6 +145,12 @@ class Itinerary:
         return "round-trip" if self.ret else "one-way"
 
     @property
+    def airline(self) -> str | list[str]:
+        """The carrier's name; a mixed-carrier round trip gives both names, sorted."""
+        names = {self.out.airline, *([self.ret.airline] if self.ret else [])}
+        return self.out.airline if len(names) == 1 else sorted(names)
+
+    @property
     def stops(self) -> int:
         return max(self.out.stops, self.ret.stops if self.ret else 0)
 
@@ -152,7 +158,7 @@ class Itinerary:
         out: dict[str, Any] = {
             "origin": self.out.origin_city, "destination": self.out.dest_city,
             "departure_date": self.out.day.isoformat(), "trip_type": self.trip_type, "cabin_class": self.cabin,
-            "passengers": self.passengers, "adults": self.passengers, "airline": self.out.airline,
+            "passengers": self.passengers, "adults": self.passengers, "airline": self.airline,
             "stops": "nonstop" if self.stops == 0 else f"{self.stops} stop", "max_price": self.price,
         }
         if self.ret:

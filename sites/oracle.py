@@ -26,9 +26,9 @@ Semantics of `PageState` (the judge matches constraints against these):
     bound). Flights: origin, destination (canonical city names),
     departure_date, return_date (round trips), trip_type ("one-way" /
     "round-trip"), passengers, adults, cabin_class, and when filtered: stops
-    ("nonstop" / "1 stop": the most stops allowed), airline (a name when
-    one airline is chosen; with several, `listing` is absent and
-    facts["airline"] is the sorted list), max_price (per ticket). Buses:
+    ("nonstop" / "1 stop": the most stops allowed), airline (the name when
+    one airline is chosen, the sorted list of names when several),
+    max_price (per ticket). Buses:
     origin, destination, departure_date, passengers, operator (when
     filtered), max_price. Routes: origin, destination, mode (when one mode
     is filtered).
@@ -37,7 +37,7 @@ Semantics of `PageState` (the judge matches constraints against these):
     amenity True/False, rental_type (rentals), property_type, bedrooms,
     star_rating (hotels: its stars), min_rating (its review score),
     max_price (its nightly price for the dates); for a flight itinerary its
-    airline, stops, price per passenger (max_price), trip_type, dates; for a
+    airline (both names, sorted, on a mixed-carrier round trip), stops, price per passenger (max_price), trip_type, dates; for a
     bus trip its operator, date and fare; for a route option its mode and
     lowest price. `listing` holds the item's full record (id, name, ...).
   * made_selection: True on listing and review pages only, False elsewhere.

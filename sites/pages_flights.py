@@ -101,7 +101,9 @@ async def results(request: Request, ctx: SiteCtx) -> Response:
     def url(**kw: Any) -> str:
         return style.results(st.with_(**({"page": 1} | kw)))
 
-    airlines = sorted({(i.out.airline_code, i.out.airline) for i in base}, key=lambda t: t[1])
+    # airlines that fly some itinerary alone (a filter selects itineraries all of whose legs it flies)
+    airlines = sorted({(i.out.airline_code, i.out.airline) for i in base
+                       if i.ret is None or i.ret.airline_code == i.out.airline_code}, key=lambda t: t[1])
     return ctx.render(
         request, "flights_results.html", "results", results_facts(ctx, st), st=st, cards=cards, total=len(items),
         o=ctx.inv.city(st.origin), d=ctx.inv.city(st.dest), page=pg,

@@ -42,14 +42,14 @@ def flight_rows(seed: int, cities: list[dict]) -> list[tuple]:
     mains = [a for a in aps if a[2]]
     rows: list[tuple] = []
     for oa, oc, omain in aps:
+        r = _rng(seed, "flights", oa)  # one generator per origin (seeding one per pair costs more than the rest)
         for da, dc, dmain in (mains if omain else [m for m in mains if m[1]["continent"] == oc["continent"]]):
             if oc["id"] == dc["id"]:
                 continue
-            r = _rng(seed, "flights", oa, da)
             dist = distance_km(oc, dc)
             ra, rb = REGION_OF_CONTINENT[oc["continent"]], REGION_OF_CONTINENT[dc["continent"]]
             carriers = _airlines_for(ra, rb)
-            n = r.randint(2, 4) if omain and dmain else r.randint(1, 2)
+            n = 2 + int(r.random() * 3) if omain and dmain else 1 + int(r.random() * 2)
             first = len(rows)
             for k in range(n):
                 code, _, _, budget = r.choice(carriers)
@@ -59,14 +59,14 @@ def flight_rows(seed: int, cities: list[dict]) -> list[tuple]:
                 if stops:
                     hubs = [h for h in _HUBS.get(ra, []) + _HUBS.get(rb, []) if h not in (oa, da)]
                     via = r.choice(hubs) if hubs else "DXB"
-                    dur = int(dur * 1.12) + r.randint(70, 200)
-                dep = r.randrange(6 * 60, 22 * 60, 5)
+                    dur = int(dur * 1.12) + 70 + int(r.random() * 131)
+                dep = 360 + 5 * int(r.random() * 192)  # 06:00 to 21:55
                 price = round((45 + dist * 0.085) * (0.65 if budget else 1) * (0.85 if stops else 1) * r.uniform(0.85, 1.2), 2)
                 sites = 0
                 for i in _FLIGHT_SITES:
                     if r.random() < 0.88:
                         sites |= 1 << i
-                rows.append([len(rows) + 1, code, f"{code} {r.randint(100, 2999)}", oa, da, dep, dur, stops, via,
+                rows.append([len(rows) + 1, code, f"{code} {100 + int(r.random() * 2900)}", oa, da, dep, dur, stops, via,
                              _days_mask(r), price, int(not budget and dist > 3000 and r.random() < 0.6), sites])
             for i in _FLIGHT_SITES:  # every flight site sells every pair: some flight of it carries the site's bit
                 if not any(row[12] & (1 << i) for row in rows[first:]):
@@ -82,13 +82,13 @@ def bus_rows(seed: int, cities: list[dict]) -> list[tuple]:
     rows: list[tuple] = []
     served = [c for c in cities if bus_served(c)]
     for a in served:
+        r = _rng(seed, "bus", a["id"])
         for b in served:
             if a is b or a["continent"] != b["continent"]:
                 continue
             dist = distance_km(a, b)
             if dist > 900:
                 continue
-            r = _rng(seed, "bus", a["id"], b["id"])
             partners = ["Greyhawk Lines", "Vela Bus"] if a["continent"] == "na" else ["Bluestar Coaches", "Vela Bus"]
             for _ in range(r.randint(3, 7)):
                 op = r.choices(["CoachRider", "CoachRider", *partners], [3, 1, 2, 1])[0]
@@ -103,10 +103,10 @@ def bus_rows(seed: int, cities: list[dict]) -> list[tuple]:
 def route_rows(seed: int, cities: list[dict]) -> list[tuple]:
     rows: list[tuple] = []
     for a in cities:
+        r = _rng(seed, "route", a["id"])
         for b in cities:
             if a is b:
                 continue
-            r = _rng(seed, "route", a["id"], b["id"])
             dist = distance_km(a, b)
             land = a["continent"] == b["continent"] and a["name"] not in ISLANDS and b["name"] not in ISLANDS
             road = int(dist * 1.25)

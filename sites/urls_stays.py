@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from datetime import date
 from typing import Any, Callable
 from urllib.parse import urlencode
@@ -101,14 +102,19 @@ class StayUrls:
             p.append((self.page, str(st.page)))
         return p
 
+    def base_qs(self, st: StayState, city: Any) -> str:
+        """The encoded search part, cached: a results page builds dozens of links from one search."""
+        return _base_qs(self.style, st.base(), city)
+
     def results(self, st: StayState, city: Any) -> str:
-        return self.city_path(st, city) + "?" + urlencode(self.base_params(st, city) + self.filter_params(st))
+        f = urlencode(self.filter_params(st))
+        return self.city_path(st, city) + "?" + self.base_qs(st, city) + ("&" + f if f else "")
 
     def listing(self, lid: int, slug: str, st: StayState, city: Any) -> str:
-        return self.listing_path.format(id=lid, slug=slug) + "?" + urlencode(self.base_params(st, city))
+        return self.listing_path.format(id=lid, slug=slug) + "?" + self.base_qs(st, city)
 
     def review(self, lid: int, slug: str, st: StayState, city: Any) -> str:
-        return self.review_path.format(id=lid, slug=slug) + "?" + urlencode(self.base_params(st, city))
+        return self.review_path.format(id=lid, slug=slug) + "?" + self.base_qs(st, city)
 
     # ---------- decode
     def city_from(self, path: dict, q: Any, inv: Any) -> Any:
@@ -144,6 +150,11 @@ class StayUrls:
             brand=q.get(n.get("brand", "-"), ""),
             sort=rev.get(q.get(self.sort, ""), "recommended"), page=to_int(q.get(self.page), 1, 1, 999),
         )
+
+
+@lru_cache(maxsize=4096)
+def _base_qs(style: str, base: StayState, city: Any) -> str:
+    return urlencode(STAY_STYLES[style].base_params(base, city))
 
 
 def _route(p: str) -> str:

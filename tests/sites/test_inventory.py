@@ -30,21 +30,17 @@ def inv(server) -> Inventory:
 
 
 def test_same_seed_same_data_other_seed_other_data(tmp_path, server):
-    a, b, c = tmp_path / "a.sqlite", tmp_path / "b.sqlite", tmp_path / "c.sqlite"
+    a = tmp_path / "a.sqlite"
     build_inventory(a, seed=0, today=TODAY)
-    build_inventory(b, seed=0, today=TODAY)
-    build_inventory(c, seed=1, today=TODAY)
-    assert _digest(a) == _digest(b) == _digest(server.inventory.path)
-    assert _digest(a) != _digest(c)
-
-
-def test_availability_moves_with_today(tmp_path):
+    assert _digest(a) == _digest(server.inventory.path)  # a rebuild gives the very same data
     later = TODAY + timedelta(days=100)
-    build_inventory(tmp_path / "later.sqlite", seed=0, today=later)
-    x = Inventory(tmp_path / "later.sqlite")
-    assert x.today == later
-    first = sqlite3.connect(tmp_path / "later.sqlite").execute("SELECT min(start) FROM blocked").fetchone()[0]
-    assert date.fromisoformat(first) >= later
+    c = tmp_path / "c.sqlite"
+    build_inventory(c, seed=1, today=later)
+    assert _digest(c) != _digest(a)
+    x = Inventory(c)
+    assert (x.today, x.seed) == (later, 1)
+    first = sqlite3.connect(c).execute("SELECT min(start) FROM blocked").fetchone()[0]
+    assert date.fromisoformat(first) >= later  # availability is laid out from "today" on
 
 
 def test_city_names_aliases_and_codes(inv):
@@ -107,7 +103,10 @@ def test_blocked_dates_are_not_offered(inv):
 def test_flights_round_trip_and_filters(inv):
     d = TODAY + timedelta(days=30)
     its = inv.search_flights("skyscout", "NYC", "Los Angeles", d, d + timedelta(4), passengers=2, cabin="business")
-    assert its and all(i.ret and i.ret.airline == i.out.airline and i.total == round(i.price * 2, 2) for i in its)
+    assert its and all(i.ret and i.total == round(i.price * 2, 2) for i in its)
+    one = its[0].out.airline
+    only = inv.search_flights("skyscout", "NYC", "Los Angeles", d, d + timedelta(4), filters={"airline": one})
+    assert all(i.out.airline == i.ret.airline == one == i.facts()["airline"] for i in only)
     assert [i.price for i in its] == sorted(i.price for i in its)
     eco = inv.search_flights("skyscout", "NYC", "Los Angeles", d, d + timedelta(4), cabin="economy")
     assert min(i.price for i in eco) < min(i.price for i in its)
