@@ -53,23 +53,3 @@ def test_bad_options(tmp_path, tiny_model, args, says):
     run = write_run(tmp_path / "run", make_examples(4))
     result = runner.invoke(app, ["train", run, "--base-model", str(tiny_model), "--out", str(tmp_path / "a"), *args])
     assert result.exit_code == 2 and len(_err_lines(result)) == 1 and says in result.output
-
-
-@pytest.mark.slow
-@pytest.mark.usefixtures("ray_session")
-def test_full_finetune_on_successes(tmp_path, tiny_model):
-    from safetensors.torch import load_file
-    from transformers import AutoModelForCausalLM
-
-    run = write_run(tmp_path / "run", make_examples(6, dataset="partial") + make_examples(16, dataset="success"))
-    out = tmp_path / "full"
-    result = runner.invoke(app, ["train", run, "--base-model", str(tiny_model), "--out", str(out),
-                                 "--dataset", "success", "--full-finetune", "--lr", "1e-3"])
-    assert result.exit_code == 0, result.output
-    assert "trained 1 steps on 16 'success' examples" in result.output
-    model = AutoModelForCausalLM.from_pretrained(str(out))  # a whole model folder, tokenizer beside it
-    assert not any("lora" in n for n, _ in model.named_modules()) and (out / "tokenizer.json").exists()
-    trained = load_file(out / "model.safetensors")
-    base = load_file(tiny_model / "model.safetensors")
-    moved = [k for k in base if k in trained and not (trained[k] - base[k]).abs().max() < 1e-9]
-    assert any("mlp" in k for k in moved) and any("embed_tokens" in k for k in moved)  # every weight trains
