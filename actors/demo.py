@@ -43,7 +43,8 @@ def _train_and_eval(out: str, concurrency: int, eval_tasks: int) -> dict[str, An
     from actors.evaluate import run_eval
 
     ev = run_eval(tasks="bookingarena-local", base_model=base, adapter=res.adapter_path, out=f"{out}/eval",
-                  judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=6, progress="lines")
+                  judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=6, progress="lines",
+                  policy_options={"max_tokens": 64, "context_tokens": 2048})
     return {"train": res.model_dump(), "train_s": train_s, "eval": ev["stats"]}
 
 

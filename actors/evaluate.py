@@ -39,7 +39,8 @@ def serve_spec(base_model: str, adapter: str | None, out: str, gpu: bool) -> str
 
 def run_eval(*, tasks: str, base_model: str, adapter: str | None, out: str, judges: list[str],
              limit: int | None = None, concurrency: int = 4, max_steps: int = 30, address: str | None = None,
-             resume: bool = False, progress: str = "auto", today: str | None = None) -> dict[str, Any]:
+             resume: bool = False, progress: str = "auto", today: str | None = None,
+             policy_options: dict[str, Any] | None = None) -> dict[str, Any]:
     from actors.pipeline import collect
     from actors.report import run_stats
     from actors.runtime import init_ray
@@ -48,7 +49,8 @@ def run_eval(*, tasks: str, base_model: str, adapter: str | None, out: str, judg
     spec = serve_spec(base_model, adapter, out, _has_gpu())
     cfg = CollectConfig(tasks=tasks, policy="student", teacher=spec, student_base=base_model, student_adapter=adapter,
                         judges=judges, limit=limit, concurrency=concurrency, per_pool=concurrency,
-                        max_steps=max_steps, out=out, resume=resume, progress=progress, today=today)
+                        max_steps=max_steps, out=out, resume=resume, progress=progress, today=today,
+                        policy_options=policy_options or {})
     summary = collect(cfg)
     stats = run_stats(out)
     return {"collect": summary, "stats": stats, "served": spec}

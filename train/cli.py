@@ -1,4 +1,4 @@
-"""`rollwright train` (the distillation job) and `rollwright eval` (placeholder: the pipeline issue)."""
+"""`rollwright train` (the distillation job) and `rollwright eval` (built in actors/eval_cli.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ from typing import Optional
 
 import typer
 
-from rollwright.notbuilt import not_built
 
 DATASETS = ("partial", "success", "all")
 
@@ -84,7 +83,6 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"resumed from step {res.resumed_from_step}")
         typer.echo(f"adapter: {res.adapter_path}" + (f"\nmerged model: {res.merged_path}" if res.merged_path else ""))
 
-    @app.command("eval")
-    def eval_() -> None:
-        """Not built yet: the distillation issue."""
-        not_built("eval", "the distillation issue")
+    from actors.eval_cli import register_eval  # built on the pipeline (actors/evaluate.py)
+
+    register_eval(app)

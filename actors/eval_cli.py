@@ -1,0 +1,46 @@
+"""`rollwright eval`: the student on a benchmark, served by an LLMServer actor; prints the per-site table.
+
+Registered from train/cli.py (the command sits with training in --help) but
+built here, on the pipeline.
+"""
+
+from __future__ import annotations
+
+from typing import Optional
+
+import typer
+
+
+def register_eval(app: typer.Typer) -> None:
+    @app.command("eval")
+    def eval_(
+        tasks: str = typer.Option("bookingarena-local", "--tasks", help="task set or file"),
+        policy: str = typer.Option("student", "--policy", help="student (the only policy eval serves itself)"),
+        base_model: str = typer.Option(..., "--base-model", help="base model directory"),
+        adapter: Optional[str] = typer.Option(None, "--adapter", help="LoRA adapter directory (from rollwright train)"),
+        judge: str = typer.Option("oracle", "--judge", help="judges, comma-separated (rule, oracle, llm, vlm)"),
+        out: str = typer.Option(..., "--out", help="eval run folder"),
+        limit: Optional[int] = typer.Option(None, "--limit", help="only the first N tasks"),
+        concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
+        max_steps: int = typer.Option(30, "--max-steps", help="steps per episode"),
+        address: Optional[str] = typer.Option(None, "--address", help="Ray address (default: local Ray)"),
+        resume: bool = typer.Option(False, "--resume", help="continue an interrupted eval"),
+    ) -> None:
+        """Evaluate the student: transformers serve of the merged model on CPU, vLLM --enable-lora on GPUs.
+
+        Example: rollwright eval --tasks bookingarena-local --policy student --base-model M --adapter A --judge oracle --out runs/eval
+        """
+        from actors.cli import _fail, _run_guarded
+
+        if policy != "student":
+            _fail("eval serves the student itself; collect other policies with `rollwright collect`")
+        from actors.evaluate import run_eval
+        from actors.report import format_stats, site_table
+
+        judges = [j.strip() for j in judge.split(",") if j.strip()]
+        res = _run_guarded(run_eval, tasks=tasks, base_model=base_model, adapter=adapter, out=out, judges=judges,
+                           limit=limit, concurrency=concurrency, max_steps=max_steps, address=address, resume=resume)
+        stats = res["stats"]
+        typer.echo(format_stats(stats, f"eval {out} (served {res['served']})"))
+        main = "oracle" if "oracle" in judges else judges[0]
+        typer.echo(f"\nper site ({main} judge)\n" + site_table(stats["judged"], main))
