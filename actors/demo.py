@@ -20,6 +20,12 @@ from rollwright.config import CollectConfig
 
 
 def _tiny_base(root: Path) -> str | None:
+    """The only base model an offline machine has: the tiny one tests/support builds from nothing."""
+    import sys
+
+    repo = Path(__file__).resolve().parent.parent
+    if (repo / "tests" / "support" / "tiny_model.py").exists() and str(repo) not in sys.path:
+        sys.path.append(str(repo))  # the console script does not put the checkout on the path
     try:
         from tests.support.tiny_model import default_tiny_model
     except ImportError:

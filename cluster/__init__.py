@@ -1,1 +1,3 @@
-"""Ray Jobs submission, cluster and KubeRay configurations, runtime_env."""
+"""Ray Jobs submission (`cluster.jobs.submit_job`), the job runtime_env (`cluster.runtime_env`), a
+multi-node cluster on one machine for tests (`cluster.local.LocalCluster`), and cluster configs
+(`cluster/configs/`: an example collect YAML, a KubeRay RayCluster, a `ray up` file)."""
