@@ -50,3 +50,10 @@ def test_report_on_a_missing_run_says_so(tmp_path):
     (tmp_path / "empty").mkdir()
     r = _run("report", str(tmp_path / "empty"), "--no-html")
     assert r.exit_code == 0 and "trajectories     0" in r.output
+
+
+def test_example_config_validates():
+    from rollwright.config import load_config
+
+    cfg = load_config("cluster/configs/collect.example.yaml", {"out": "elsewhere"})
+    assert cfg.out == "elsewhere" and cfg.judges == ["rule", "oracle"] and cfg.n_pools() == 2
