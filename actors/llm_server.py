@@ -17,7 +17,8 @@ from actors.errors import ServerFailed
 
 
 class LLMServerImpl:
-    def __init__(self, spec_json: str, check_every_s: float = 2.0, startup_timeout_s: float = 900.0):
+    def __init__(self, spec_json: str, check_every_s: float = 2.0, startup_timeout_s: float = 900.0,
+                 host: str = "127.0.0.1"):
         from policies.server import ServerProcess
         from policies.specs import HfServeSpec, VllmSpec
 
@@ -25,7 +26,11 @@ class LLMServerImpl:
 
         data = json.loads(spec_json)
         spec = VllmSpec.model_validate(data) if data.get("kind") == "vllm" else HfServeSpec.model_validate(data)
-        self.proc = ServerProcess(spec, startup_timeout_s=startup_timeout_s)
+        if host == "node":
+            import ray
+
+            host = ray.util.get_node_ip_address()
+        self.proc = ServerProcess(spec, startup_timeout_s=startup_timeout_s, host=host)
         self.check_every_s = check_every_s
         self._watch: asyncio.Task | None = None
         self.restarts = 0
@@ -70,12 +75,12 @@ class LLMServerImpl:
         await asyncio.to_thread(self.proc.stop)
 
 
-def make_server(spec: Any, check_every_s: float = 2.0) -> Any:
+def make_server(spec: Any, check_every_s: float = 2.0, host: str = "127.0.0.1") -> Any:
     """One LLMServer actor for a launch spec; vLLM servers get their GPUs in a placement group."""
     import ray
 
     cls = ray.remote(LLMServerImpl)
-    opts: dict[str, Any] = dict(max_restarts=3, max_concurrency=8, num_cpus=0)
+    opts: dict[str, Any] = dict(max_restarts=0, max_concurrency=8, num_cpus=0)  # the process is what restarts
     if spec.kind == "vllm":
         from ray.util.placement_group import placement_group
         from ray.util.scheduling_strategies import PlacementGroupSchedulingStrategy
@@ -85,10 +90,11 @@ def make_server(spec: Any, check_every_s: float = 2.0) -> Any:
         ray.get(pg.ready(), timeout=600)
         opts.update(num_gpus=tp, num_cpus=1,
                     scheduling_strategy=PlacementGroupSchedulingStrategy(pg, placement_group_bundle_index=0))
-    return cls.options(**opts).remote(spec.model_dump_json(), check_every_s)
+    return cls.options(**opts).remote(spec.model_dump_json(), check_every_s, 900.0, host)
 
 
-def start_servers(spec_text: str | None, adapter: str | None = None) -> tuple[list[str], list[Any], str | None]:
+def start_servers(spec_text: str | None, adapter: str | None = None,
+                  host: str = "127.0.0.1") -> tuple[list[str], list[Any], str | None]:
     """URLs for a teacher spec: given URLs as they are, or LLMServer actors (one per replica) started and healthy."""
     import ray
 
@@ -101,7 +107,7 @@ def start_servers(spec_text: str | None, adapter: str | None = None) -> tuple[li
         return spec.urls, [], spec.model
     if adapter and isinstance(spec, VllmSpec) and not spec.lora_modules:
         spec = spec.model_copy(update={"lora_modules": {"student": adapter}})
-    actors = [make_server(spec) for _ in range(spec.replicas)]
+    actors = [make_server(spec, host=host) for _ in range(spec.replicas)]
     try:
         infos = ray.get([a.start.remote() for a in actors], timeout=spec_startup_s(spec))
     except Exception:

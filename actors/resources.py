@@ -111,7 +111,7 @@ def _servers(cfg: CollectConfig) -> tuple[list[str], list[Any], str | None]:
     spec = cfg.teacher
     if cfg.policy == "student" and not spec:
         spec = f"hf:{cfg.student_base}" if cfg.student_base else None
-    return start_servers(spec, adapter=cfg.student_adapter if cfg.policy == "student" else None)
+    return start_servers(spec, adapter=cfg.student_adapter if cfg.policy == "student" else None, host=cfg.llm_host)
 
 
 def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
