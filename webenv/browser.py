@@ -13,7 +13,8 @@ import os
 from collections.abc import Generator
 from typing import Any
 
-from webenv.errors import ActionError, BrowserCrashed, UrlRefused
+from webenv.errors import ActionError, BrowserCrashed, UrlRefused, WebEnvError
+from webenv.frames import CLICK_COUNTER_JS
 from webenv.session import DEFAULT_MAX_TREE_CHARS, Session
 from webenv.urlpolicy import UrlPolicy
 
@@ -95,10 +96,12 @@ class Browser:
         try:
             self._browser = await self._pw.chromium.launch(executable_path=exe, headless=self.headless,
                                                            args=self.args())
-        except Exception:
+        except Exception as e:
             await self._pw.stop()
             self._pw = None
-            raise
+            where = exe or "Playwright's own Chromium"
+            raise WebEnvError(f"could not start Chromium ({where}): {(str(e).strip().splitlines() or [''])[0]}; "
+                              f"install it or set ROLLWRIGHT_CHROMIUM=/path/to/chromium") from e
         self._dead = False
         new = _browser_pids() - before
         self._pid = min(new) if len(new) == 1 else None
@@ -145,6 +148,9 @@ class Browser:
         self._sessions.add(session)
         try:
             await context.route("**/*", session._route)
+            await context.route_web_socket("**/*", session._route_ws)
+            if clickables:
+                await context.add_init_script(CLICK_COUNTER_JS)
             await session._open(url)
         except ActionError as e:
             session._pending_error = str(e)

@@ -3,8 +3,9 @@
 One CDP session per page (kept for the page's life, never re-attached per call)
 plus one per out-of-process iframe (Playwright attaches those on request). Per
 session: `Page.getFrameTree` (cached until frames change), then concurrently one `getFullAXTree(frameId)` per
-frame, `DOM.getFrameOwner` for frames not yet placed, and one
-`DOMSnapshot.captureSnapshot` for the elements the page makes clickable.
+frame, `DOM.getFrameOwner` for frames not yet placed, and a cheap in-page check for
+elements the page makes clickable; only if it finds some, one `DOMSnapshot.captureSnapshot`
+tells which (it sees listeners and cursors; the check sees counts from CLICK_COUNTER_JS).
 Ids carry the session's key (`""` for the page itself, `"2."` for an OOPIF),
 and `target(id)` maps an id back to (CDP session, backend node id) for actions.
 """
@@ -17,6 +18,39 @@ from typing import Any
 from webenv.axtree import FrameAX, clickable_from_snapshot, render
 
 _SNAPSHOT_ARGS = {"computedStyles": ["cursor"]}
+_MARK = "__rwClickListeners"
+# Runs before any page script in every frame: counts click-type listeners added to elements, so the
+# cheap check below knows whether a DOMSnapshot (which sees them) is worth taking.
+CLICK_COUNTER_JS = """(() => {
+  const types = new Set(['click', 'mousedown', 'mouseup', 'pointerdown', 'pointerup', 'touchstart']);
+  const add = EventTarget.prototype.addEventListener;
+  Object.defineProperty(window, '%s', {value: {n: 0}, enumerable: false});
+  const counter = window['%s'];
+  EventTarget.prototype.addEventListener = function (type, ...rest) {
+    if (types.has(type) && this instanceof Element) counter.n++;
+    return add.call(this, type, ...rest);
+  };
+})();""" % (_MARK, _MARK)
+# True when some element without a role of its own may be clickable (listener, on* handler,
+# cursor: pointer outside links and controls), in this frame or a same-process frame below it.
+_MAY_HAVE_CLICKABLES_JS = """(() => {
+  const docs = [document];
+  for (let i = 0; i < docs.length; i++) {
+    let w;
+    try { w = docs[i].defaultView; if (w && w['%s'] && w['%s'].n > 0) return true; } catch (e) { return true; }
+    for (const f of docs[i].querySelectorAll('iframe, frame')) {
+      try { if (f.contentDocument) docs.push(f.contentDocument); } catch (e) { /* another process */ }
+    }
+  }
+  const skip = 'a[href], button, input, select, textarea, label, summary, option, [role]';
+  for (const d of docs) {
+    for (const el of d.querySelectorAll('body *')) {
+      if (el.onclick || el.onmousedown || el.onpointerdown) return true;
+      if (getComputedStyle(el).cursor === 'pointer' && !el.closest(skip)) return true;
+    }
+  }
+  return false;
+})()""" % (_MARK, _MARK)
 
 
 def _walk(tree: dict, parent: str | None = None):
@@ -87,11 +121,16 @@ class PageReader:
         ids = await self._frame_ids(key, s)
         calls = [s.send("Accessibility.getFullAXTree", {"frameId": fid}) for fid, _ in ids]
         if clickables:
-            calls.append(s.send("DOMSnapshot.captureSnapshot", _SNAPSHOT_ARGS))
+            calls.append(s.send("Runtime.evaluate", {"expression": _MAY_HAVE_CLICKABLES_JS, "returnByValue": True}))
         results = await asyncio.gather(*calls, return_exceptions=True)
         clickable: set[int] = set()
-        if clickables and not isinstance(results[-1], BaseException):
-            clickable = clickable_from_snapshot(results[-1])
+        if clickables:
+            check = results.pop()
+            if isinstance(check, BaseException) or (check.get("result") or {}).get("value") is not False:
+                try:  # only pages that may have role-less clickables pay for the snapshot
+                    clickable = clickable_from_snapshot(await s.send("DOMSnapshot.captureSnapshot", _SNAPSHOT_ARGS))
+                except Exception:
+                    pass
         out = []
         for (fid, parent), ax in zip(ids, results):
             if isinstance(ax, BaseException):

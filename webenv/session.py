@@ -73,6 +73,17 @@ class Session:
         except Exception:
             pass
 
+    async def _route_ws(self, ws: Any) -> None:
+        """WebSockets bypass request routing; the same policy applies to them."""
+        reason = self.policy.check(ws.url)
+        try:
+            if reason is None:
+                ws.connect_to_server()
+            else:
+                await ws.close(code=1008, reason="refused by the URL policy")
+        except Exception:
+            pass
+
     def _on_page(self, page: Any) -> None:
         if page in self._watch:
             return

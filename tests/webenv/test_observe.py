@@ -42,6 +42,11 @@ async def test_nested_and_cross_origin_frames_are_stitched_in(open_session):
     obs = await s.step(parse_action(f"click [{cross_button}]"))
     assert obs.action_error is None
     assert "[button] [Inner pressed]" in obs.axtree
+    fields = [line.split("]")[0][1:] for line in obs.axtree.splitlines() if "[textbox] [Leaf field]" in line]
+    obs = await s.step(parse_action(f"type [{fields[1]}] [deep inside] [0]"))  # two frames down, other process
+    assert obs.action_error is None
+    assert "value: deep inside" in line_of(obs.axtree, fields[1])
+    assert "value:" not in line_of(obs.axtree, fields[0])
 
 
 async def test_ids_stay_stable_across_dom_update(open_session):

@@ -72,3 +72,13 @@ async def test_dead_browser_raises_and_restart_recovers(pages):
         assert (await s2.observe()).url == "about:blank"
     finally:
         await b.close()
+
+
+async def test_missing_chromium_is_one_clear_error(monkeypatch, tmp_path):
+    from webenv import WebEnvError, find_chromium
+
+    monkeypatch.setenv("ROLLWRIGHT_CHROMIUM", str(tmp_path / "no-such-chromium"))
+    with pytest.raises(FileNotFoundError, match="ROLLWRIGHT_CHROMIUM"):
+        find_chromium()
+    with pytest.raises(WebEnvError, match="could not start Chromium"):
+        await Browser.launch(executable_path=str(tmp_path / "no-such-chromium"))

@@ -39,3 +39,11 @@ async def test_cross_origin_host_outside_allow_list_is_blocked(open_session):
     s = await open_session("frames.html", policy=UrlPolicy.offline(["site-a.test"]))
     tree = (await s.observe()).axtree
     assert tree.count("[button] [Inner button]") == 1  # only the same-origin frame loaded
+
+
+async def test_websocket_to_refused_address_is_closed(open_session, pages):
+    pages.seen.clear()
+    s = await open_session("socket.html")
+    await s.active.wait_for_function("document.getElementById('ws').textContent !== 'connecting'", timeout=5000)
+    assert "[StaticText] [socket closed]" in (await s.observe()).axtree
+    assert "/socket" not in pages.seen  # the connection never reached the server

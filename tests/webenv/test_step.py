@@ -18,12 +18,13 @@ async def test_fill_the_form_and_submit(open_session):
         f"click [{find(t, 'radio', 'Double')}]",
         f"type [{find(t, 'Date', 'Check-in')}] [01/08/2027] [0]",
         f"type [{find(t, 'textbox', 'Note')}] [late arrival] [0]",
+        f"type [{find(t, 'textbox', 'Comments')}] [quiet room] [0]",
         f"click [{find(t, 'button', 'Search')}]",
     ]
     for text in steps:
         obs = await s.step(parse_action(text))
         assert obs.action_error is None, (text, obs.action_error)
-    assert "city=Lisbon adults=3 pets=true room=double checkin=2027-01-08 note=late arrival" in obs.axtree
+    assert "city=Lisbon adults=3 pets=true room=double checkin=2027-01-08 note=late arrival comments=quiet room" in obs.axtree
     keys = int(re.search(r"\[StaticText\] \[keys (\d+)\]", obs.axtree).group(1))
     assert keys >= len("Lisbon")  # real keystrokes, one per character
     assert "checked: true" in line_of(obs.axtree, find(t, "checkbox", "Pets allowed"))
