@@ -144,21 +144,7 @@ async def test_student_sends_exactly_the_fine_tuning_prompt():
 
 
 # ---------------------------------------------------------------- real transformers serve, tiny random model
-@pytest.mark.slow
-async def test_teacher_on_a_real_tiny_model_records_parse_errors_without_crashing(hf_server, tiny_model):
-    client = hf_server.client(timeout_s=60)
-    teacher = LLMTeacher(client, context_tokens=2048, max_tokens=16, tokenizer=str(tiny_model))
-    traj = await run_episode(MemorySession(), teacher, TASK, max_steps=3)
-    assert traj.steps, traj.error
-    if traj.end_reason == "context_exceeded":  # the few-shot prompt alone may not fit a 2k context
-        pytest.fail(f"the tree budget should have kept the prompt inside the context: {traj.error}")
-    assert traj.status in ("error", "max_steps", "stopped")
-    assert all(s.llm_tokens > 0 for s in traj.steps if s.action or s.parse_error)
-    if traj.end_reason == "parse_errors":
-        assert all(s.parse_error for s in traj.steps[-3:])
-    await client.aclose()
-
-
+# (the teacher on it runs on real Chromium: test_episode_browser.py)
 @pytest.mark.slow
 async def test_student_on_a_real_tiny_model(hf_server, tiny_model):
     client = hf_server.client(timeout_s=60)

@@ -70,7 +70,13 @@ async def test_tiny_model_teacher_on_a_real_page_records_what_it_could_not_parse
     finally:
         await session.close()
     await client.aclose()
+    # the few-shot prompt does not fit 2k tokens of this tokenizer: the budget must drop demos, not overflow
+    assert traj.end_reason != "context_exceeded", traj.error
     assert traj.steps and traj.end_reason in ("parse_errors", "max_steps", "repeated_action", "stop"), traj.error
     assert "Where are you going" in traj.steps[0].axtree
-    for s in traj.steps:
+    asked = [s for s in traj.steps if s.action or s.parse_error]
+    assert asked and all(s.llm_tokens > 0 for s in asked)
+    for s in traj.steps:  # every step either acted or says why it could not (the terminal step aside)
         assert bool(s.action) != bool(s.parse_error) or (not s.action and s is traj.steps[-1])
+    if traj.end_reason == "parse_errors":
+        assert all(s.parse_error for s in traj.steps[-3:]) and "unparseable" in traj.error

@@ -37,7 +37,7 @@ def test_draw_is_deterministic_per_task_and_seed(tasks):
     em = ErrorModel.profile("default")
     t = tasks[0]
     assert em.draw(t.task_id, 3) == em.draw(t.task_id, 3)
-    draws = {tuple(vars(em.draw(t.task_id, s)).values())[:6] for s in range(40)}
+    draws = {tuple(vars(em.draw(t.task_id, s)).values())[:7] for s in range(40)}
     assert len(draws) > 5  # seeds vary the mistakes
 
 

@@ -39,7 +39,7 @@ async def test_errors_off_solves_one_task_on_every_site(sites_server, sites_brow
 
 
 def only(**kw) -> ErrorModel:
-    base = dict(date_off=0, skip_filter=0, wrong_count=0, wrong_pick=0, stray_click=0, early_stop=0)
+    base = dict(date_off=0, skip_filter=0, wrong_count=0, wrong_pick=0, stray_click=0, early_stop=0, wrong_place=0)
     return ErrorModel(name="only-" + "-".join(kw), **{**base, **kw})
 
 
