@@ -81,6 +81,46 @@ async def render_times(app, urls, rounds: int) -> dict[str, list[float]]:
     return t
 
 
+def nodelay_vs_nagle(urls, rounds: int) -> tuple[float, float]:
+    """Median keep-alive round trip to the same app on a socket bound as SitesServer does, and on a plain one."""
+    import socket
+    import threading
+
+    import uvicorn
+
+    from sites.app import build_sites_app
+    from sites.context import Faults, Realism
+    from sites.inventory import Inventory, cached_inventory
+    from sites.oracle import OracleStore
+    from sites.server import _bind
+
+    app = build_sites_app(Inventory(cached_inventory(0, TODAY)), OracleStore(), Faults(), Realism())
+    plain = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    plain.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    plain.bind(("127.0.0.1", 0))
+    plain.listen(64)
+    plain.setblocking(False)
+    out = []
+    for sock in (_bind("127.0.0.1", 0), plain):
+        srv = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="off"))
+        srv.install_signal_handlers = lambda: None  # type: ignore[method-assign]
+        th = threading.Thread(target=lambda: asyncio.run(srv.serve(sockets=[sock])), daemon=True)
+        th.start()
+        while not srv.started:
+            time.sleep(0.01)
+        port = sock.getsockname()[1]
+        ts = []
+        with httpx.Client(timeout=10) as c:
+            for host, _, path in urls[:40] * rounds:
+                t0 = time.perf_counter()
+                c.get(f"http://127.0.0.1:{port}{path}", headers={"Host": host})
+                ts.append((time.perf_counter() - t0) * 1000)
+        srv.should_exit = True
+        th.join(5)
+        out.append(statistics.median(ts))
+    return out[0], out[1]
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=3)
@@ -124,6 +164,9 @@ def main(argv: list[str] | None = None) -> int:
     hm = statistics.median(http)
     print(f"HTTP round trip via uvicorn: median {hm:.2f} ms, p95 {_q(http, .95):.2f} ms "
           f"(round trip / in-process render = {hm / med:.2f})")
+    nd, nagle = nodelay_vs_nagle(urls, args.rounds)
+    print(f"keep-alive round trip, same app: TCP_NODELAY socket {nd:.2f} ms vs plain socket {nagle:.2f} ms "
+          f"(plain / nodelay = {nagle / nd:.1f}x; SitesServer binds the former)")
     print(f"inventory build (seed 0): {build_s:.2f} s")
     return 0
 

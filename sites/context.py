@@ -118,7 +118,8 @@ class SiteCtx:
         html = self.env.get_template(template).render(
             site=self.spec, theme=self.spec.theme, today=self.today, kind=kind, request_path=request.url.path,
             show_cookies=self.realism.cookie_banner and "consent" not in request.cookies, show_nag=show_nag, **ctx)
-        return HTMLResponse(html, status_code=status)
+        # no-store: a Back navigation must ask the server again (no bfcache), so the oracle stays true
+        return HTMLResponse(html, status_code=status, headers={"Cache-Control": "no-store"})
 
     def error(self, request: Request, status: int, message: str = "") -> HTMLResponse:
         title = {404: "Page not found", 500: "Something went wrong"}.get(status, "Error")

@@ -122,3 +122,20 @@ async def test_flight_sites_sell_stays(server, browser, name):
         await _stays(d, spec, server.inventory)
     finally:
         await d.close()
+
+
+async def test_back_navigation_updates_the_oracle(server, browser):
+    from sites.catalog import site_by_name
+
+    spec = site_by_name("kestrel")
+    plan = stay_plan(spec, server.inventory)
+    d = await Driver.open(server, browser, "kestrel")
+    try:
+        await d.dismiss()
+        await d.goto(plan["url"])
+        await d.click("link", plan["first"].name)
+        assert d.state.kind == "listing"
+        await d.act("go_back")
+        assert d.state.kind == "results" and d.state.facts["location"] == plan["city"]
+    finally:
+        await d.close()
