@@ -45,7 +45,6 @@ def _flatten(prefix: str, obj: object, out: list[tuple[str, str]]) -> None:
 def _decoded_pairs(pairs: list[tuple[str, str]]) -> list[tuple[str, str]]:
     out = []
     for k, v in pairs:
-        out.append((k, v))
         if _B64.fullmatch(v):
             try:
                 import base64
@@ -53,9 +52,11 @@ def _decoded_pairs(pairs: list[tuple[str, str]]) -> list[tuple[str, str]]:
 
                 data = json.loads(base64.urlsafe_b64decode(v + "=" * (-len(v) % 4)))
             except (ValueError, UnicodeDecodeError):
-                continue
+                data = None
             if isinstance(data, dict):
-                _flatten(k, data, out)
+                _flatten(k, data, out)  # the blob itself is replaced by what it says
+                continue
+        out.append((k, v))
     return out
 
 
@@ -142,9 +143,11 @@ class PageView:
                             if "=" in sv:
                                 sk2, _, sv2 = sv.partition("=")
                                 out.append((key(sk2), sv2))
-                elif "=" in v:  # fs=stops=0
-                    sk, _, sv = v.partition("=")
-                    out.append((key(sk), sv))
+                elif "=" in v:  # fs=stops=0 or fs=stops=1;price=1000
+                    for sub in re.split(r"[;&]", v):
+                        sk, _, sv = sub.partition("=")
+                        if sv:
+                            out.append((key(sk), sv))
         return out
 
     @cached_property
@@ -152,10 +155,11 @@ class PageView:
         return frozenset(self.params)
 
     def active_links(self, name_rx: re.Pattern) -> list[str]:
-        """Names (lower case) of links matching `name_rx` that toggle a filter OFF: following them drops state.
+        """Names (lower case) of links matching `name_rx` that show an applied filter.
 
         Link-style filters (chips, sidebars of links) carry no checked state in the tree; the sign of an
-        active one is that its URL is the current search minus something."""
+        active one is that its URL is the current search minus something (a toggle that removes it) or the
+        current search itself (the chosen option of a single-choice group such as stops)."""
         t = self.tree
         if "url: " not in t:
             return []
@@ -177,7 +181,7 @@ class PageView:
             if target.path and unquote_plus(target.path) != self.path:
                 continue
             pairs = frozenset(_decoded_pairs([(key(k), v) for k, v in parse_qsl(target.query)]))
-            if pairs < self.state_pairs:
+            if pairs <= self.state_pairs:  # removes state (a toggle), or is the current choice of a single-choice group
                 out.append(m.group(1).lower())
         return out
 

@@ -27,7 +27,7 @@ class Ctx(SearchChecks, FilterChecks):
 
     @property
     def searched(self) -> bool:
-        return self.kind not in ("home", "botcheck")
+        return self.kind not in ("home", "botcheck", "error")
 
     def check(self, c: Constraint) -> Check:
         kind = c.kind if c.kind != "text" else kind_of(c.name)

@@ -27,8 +27,8 @@ _WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine"
 
 
 
-_RESULTS_HEADING = re.compile(r"\[heading\] \[[^\]\n]*(?:\b\d+ (?:propert|home|stay|option|result|flight|journey|trip|"
-                              r"hotel|route|rental)|\bfound\b|\bresults\b)", re.I)
+_RESULTS_HEADING = re.compile(r"\[heading\] \[[^\]\n]*(?:\b\d[\d,]* (?:propert|home|stay|option|result|flight|journey|"
+                              r"trip|hotel|route|rental|way)|\d[\d,]* [\w ]{0,24}\bfound\b|^results$)", re.I)
 
 
 def _card_links_out(tree: str) -> bool:
@@ -43,6 +43,10 @@ def page_kind(v: PageView) -> str:
     path = v.path
     if C.BOTCHECK_PATH.search(path) or v.has(C.BOTCHECK_CUES):
         return "botcheck"
+    if v.has(C.ERROR_CUES):
+        return "error"
+    if C.PAYMENT_PATH.search(path):
+        return "other"  # past the booking page: payment is not part of a task
     if C.REVIEW_PATH.search(path):
         return "review"
     segs = v.path_segments
@@ -53,7 +57,9 @@ def page_kind(v: PageView) -> str:
         return "home"
     if v.tree.count("] [article] [") == 1 and not _RESULTS_HEADING.search(v.tree) and not _card_links_out(v.tree):
         return "listing"  # one item's page: a single article, no count of results, no link to the item's own page
-    if "[alert]" in v.tree and not v.has(C.RESULTS_CUES):
+    if not v.params and len(segs) <= 1 and "] [search] [" in v.tree and not _RESULTS_HEADING.search(v.tree):
+        return "home"  # a product's front page ('/stays'): a search form, no results
+    if "[alert]" in v.tree and not _RESULTS_HEADING.search(v.tree):
         return "home"  # a search form sent back with an error: no search ran, whatever the URL says
     if C.RESULTS_PATH.search(path):
         return "results"

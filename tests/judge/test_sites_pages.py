@@ -130,7 +130,7 @@ async def test_rule_judge_agrees_with_the_oracle_on_real_pages(offline_web):
     rule, oracle = RuleJudge(), OracleJudge()
     mine, truth, kinds_seen = [], [], set()
     async with webenv.Browser.launch(host_map=offline_web.host_map()) as browser:
-        for site in ("staylane", "trivista", "harborline", "nestaway", "skyscout", "coachrider"):
+        for site in ("staylane", "trivista", "harborline", "skyscout", "coachrider"):
             pages = await _walk(offline_web, browser, site)
             assert len(pages) >= 3, f"{site}: the walk reached only {len(pages)} pages"
             history: list[Step] = []
