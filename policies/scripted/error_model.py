@@ -9,6 +9,7 @@ day off" is the typical one), each with its own probability per episode:
     wrong_pick   a result is opened without checking it fits
     stray_click  one click on something unrelated (a sort link, a help page), then carry on
     early_stop   stop before the task is finished
+    wrong_place  a neighbouring place is picked from a suggestion list ("Park City" for "Paris")
 
 The draw is deterministic per (task, seed): `ErrorModel.draw(task_id, seed)`
 returns the same `Mistakes` every time, so a rerun reproduces a trajectory.
@@ -29,12 +30,13 @@ from policies.scripted.goals import Goal
 @dataclass(frozen=True)
 class ErrorModel:
     name: str = "default"
-    date_off: float = 0.25
-    skip_filter: float = 0.35
-    wrong_count: float = 0.3
-    wrong_pick: float = 0.25
-    stray_click: float = 0.15
-    early_stop: float = 0.15
+    date_off: float = 0.4
+    skip_filter: float = 0.55
+    wrong_count: float = 0.45
+    wrong_pick: float = 0.4
+    stray_click: float = 0.2
+    early_stop: float = 0.25
+    wrong_place: float = 0.12
 
     @classmethod
     def profile(cls, name: str) -> ErrorModel:
@@ -46,7 +48,7 @@ class ErrorModel:
     @property
     def off(self) -> bool:
         return not any((self.date_off, self.skip_filter, self.wrong_count, self.wrong_pick, self.stray_click,
-                        self.early_stop))
+                        self.early_stop, self.wrong_place))
 
     def rng(self, task_id: str, seed: int) -> random.Random:
         h = hashlib.sha256(f"{self.name}|{task_id}|{seed}".encode()).digest()
@@ -54,11 +56,11 @@ class ErrorModel:
 
     def draw(self, task_id: str, seed: int) -> Mistakes:
         r = self.rng(task_id, seed)
-        rolls = [r.random() for _ in range(6)]
+        rolls = [r.random() for _ in range(7)]
         return Mistakes(date_off=rolls[0] < self.date_off, skip_filter=rolls[1] < self.skip_filter,
                         wrong_count=rolls[2] < self.wrong_count, wrong_pick=rolls[3] < self.wrong_pick,
                         stray_click=rolls[4] < self.stray_click, early_stop=rolls[5] < self.early_stop,
-                        salt=r.randrange(1 << 30))
+                        wrong_place=rolls[6] < self.wrong_place, salt=r.randrange(1 << 30))
 
 
 @dataclass
@@ -69,6 +71,7 @@ class Mistakes:
     wrong_pick: bool = False
     stray_click: bool = False
     early_stop: bool = False
+    wrong_place: bool = False
     salt: int = 0
     applied: list[str] = field(default_factory=list)  # what was actually changed (for the record and tests)
 
@@ -106,8 +109,8 @@ class Mistakes:
 
 
 _PROFILES: dict[str, ErrorModel] = {
-    "off": ErrorModel("off", 0, 0, 0, 0, 0, 0),
+    "off": ErrorModel("off", 0, 0, 0, 0, 0, 0, 0),
     "default": ErrorModel(),
-    "light": ErrorModel("light", 0.1, 0.15, 0.1, 0.1, 0.05, 0.05),
-    "heavy": ErrorModel("heavy", 0.45, 0.6, 0.45, 0.45, 0.3, 0.3),
+    "light": ErrorModel("light", 0.15, 0.2, 0.15, 0.15, 0.05, 0.08, 0.04),
+    "heavy": ErrorModel("heavy", 0.6, 0.7, 0.6, 0.6, 0.3, 0.4, 0.25),
 }

@@ -57,7 +57,7 @@ def place_done(field: Node, target: str, mem: Memory) -> bool:
     want = clean(target)
     if not have.startswith(want):
         return False
-    return field.role != "combobox" or field.id in mem.picked or f"place:{field.name}" in mem.picked
+    return field.role != "combobox" or f"place:{field.id}" in mem.picked
 
 
 def place_move(tree: Tree, key: str, target: str, mem: Memory) -> Move | None:
@@ -70,15 +70,19 @@ def place_move(tree: Tree, key: str, target: str, mem: Memory) -> Move | None:
         want = clean(target)
         best = next((o for o in options if clean(re.split(r"[,(]", o.name)[0]) == want), None) or next(
             (o for o in options if clean(o.name).startswith(want)), None)
+        if best is not None and "wrong_suggestion" in mem.quirks and len(options) > 1:
+            mem.quirks.discard("wrong_suggestion")  # the error model: a neighbouring suggestion is picked
+            best = options[1] if best is options[0] else options[0]
         if best is not None:
-            mem.picked.add(f"place:{label}")
+            mem.picked.add(f"place:{field.id}")
             return Move(f"click [{best.id}]", "pick_suggestion", {"label": label, "option": best.name,
                                                                    "value": target})
-    if not mem.attempt(f"place:{label}"):
-        mem.picked.add(f"place:{label}")  # give up on the suggestion list: the typed text will have to do
+    if not mem.attempt(f"place:{field.id}"):
+        mem.picked.add(f"place:{field.id}")  # give up on the suggestion list: the typed text will have to do
         return None
     return Move(f"type [{field.id}] [{target}] [0]", "type_place", {"label": label, "value": target,
-                                                                     "kind": key, "autocomplete": field.role == "combobox"})
+                                                                     "kind": key, "autocomplete": field.role == "combobox",
+                                                                     "have": field.value})
 
 
 def _in_listbox(tree: Tree, option: Node, label: str) -> bool:
@@ -98,7 +102,7 @@ def date_move(tree: Tree, key: str, target: dt.date, mem: Memory) -> Move | None
         label, shown = btn.name.split(":", 1)
         if shown_date(shown) == (target.month, target.day):
             return None
-        if not mem.attempt(f"date:{label}", 6):
+        if not mem.attempt(f"date:{btn.id}", 6):
             return None
         return _calendar(tree, label.strip(), target, btn)
     box = next((t for t in tree.find_all("textbox", rx) if "(" in t.name or "date" in t.name.casefold()), None) \
@@ -106,7 +110,7 @@ def date_move(tree: Tree, key: str, target: dt.date, mem: Memory) -> Move | None
     if box is not None:
         hint = re.search(r"\(([DMY/\-]+)\)", box.name)
         text = target.strftime(_FORMATS.get(hint.group(1) if hint else "", "%Y-%m-%d"))
-        if box.value == text or not mem.attempt(f"date:{box.name}"):
+        if box.value == text or not mem.attempt(f"date:{box.id}"):
             return None
         return Move(f"type [{box.id}] [{text}] [0]", "type_date", {"label": re.sub(r"\s*\(.*", "", box.name),
                                                                     "value": text, "date": nice_date(target),
@@ -114,10 +118,10 @@ def date_move(tree: Tree, key: str, target: dt.date, mem: Memory) -> Move | None
     month = tree.find("combobox", rx.rstrip(")") + r").*month$")
     day = tree.find("combobox", rx.rstrip(")") + r").*day$")
     want_month = f"{MONTHS[target.month - 1]} {target.year}"
-    if month is not None and month.value != want_month and mem.attempt(f"month:{month.name}"):
+    if month is not None and month.value != want_month and mem.attempt(f"month:{month.id}"):
         return Move(f"type [{month.id}] [{want_month}]", "select_month", {"label": month.name, "value": want_month,
                                                                           "date": nice_date(target)})
-    if day is not None and day.value != str(target.day) and mem.attempt(f"day:{day.name}"):
+    if day is not None and day.value != str(target.day) and mem.attempt(f"day:{day.id}"):
         return Move(f"type [{day.id}] [{target.day}]", "select_day", {"label": day.name, "value": target.day,
                                                                       "date": nice_date(target)})
     return None
@@ -158,7 +162,7 @@ def count_move(tree: Tree, noun: str, target: int, mem: Memory) -> Move | None:
     dec = tree.find("button", rf"^decrease {noun}$")
     if inc is not None and dec is not None:
         have = stepper_value(tree, dec)
-        if have is None or have == target or not mem.attempt(f"count:{noun}", 20):
+        if have is None or have == target or not mem.attempt(f"count:{dec.id}", 20):
             return None
         b = inc if have < target else dec
         target_id = b.id
@@ -170,7 +174,7 @@ def count_move(tree: Tree, noun: str, target: int, mem: Memory) -> Move | None:
                                                         "dir": "up" if have < target else "down"})
     sel = tree.find("combobox", rf"^{noun}$")
     if sel is not None:
-        if sel.value == str(target) or not mem.attempt(f"count:{noun}"):
+        if sel.value == str(target) or not mem.attempt(f"count:{sel.id}"):
             return None
         return Move(f"type [{sel.id}] [{target}]", "select_count", {"noun": noun, "have": sel.value,
                                                                     "want": target})
@@ -201,7 +205,7 @@ def counts_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
         if mv is not None:
             return mv
     for age in tree.find_all("combobox", r"^age of child"):
-        if not age.value.strip().isdigit() and mem.attempt(f"age:{age.name}"):
+        if not age.value.strip().isdigit() and mem.attempt(f"age:{age.id}"):
             return Move(f"type [{age.id}] [8]", "child_age", {"label": age.name.split(" Age")[0]})
     pop = popover_summary(tree)
     if pop is None:
@@ -210,9 +214,9 @@ def counts_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
     off = {k: v for k, v in wanted.items() if k in shown and shown[k] != v}
     if pop.expanded:
         done = tree.find("button", r"^done$")
-        if done is not None and mem.attempt("popover:done", 2):
+        if done is not None and mem.attempt(f"done:{pop.id}", 2):
             return Move(f"click [{done.id}]", "close_popover", {"summary": pop.name})
         return None
-    if off and mem.attempt("popover:open", 2):
+    if off and mem.attempt(f"open:{pop.id}", 2):
         return Move(f"click [{pop.id}]", "open_popover", {"summary": pop.name, "off": off})
     return None

@@ -25,8 +25,8 @@ _BACK = re.compile(r"^(back to|all ways to travel)", re.I)
 def page_kind(tree: Tree) -> str:
     if tree.find("button", r"verify you are human|i am not a robot|i'm not a robot"):
         return "botcheck"
-    if cards(tree) and (tree.find("navigation", r"sort|filter|modes") or tree.find("region", r"results|options|"
-                                                                                   r"journeys|ways")):
+    if tree.find("navigation", r"^sort") or (cards(tree) and (tree.find("navigation", r"filter|modes") or tree.find(
+            "region", r"results|options|journeys|ways"))):
         return "results"
     if tree.find("link", _BACK) and tree.find("article"):
         return "listing"

@@ -36,7 +36,7 @@ _T: dict[str, list[str]] = {
         "First I set the trip type: the request is {value}, so I choose that option.",
     ],
     "type_place": [
-        "The {label} field is still empty or wrong. I'll type \"{value}\" into it{ac}.",
+        "The {label} field {state}. I'll type \"{value}\" into it{ac}.",
         "Starting with the {label} box: the task says {value}, so I enter that{ac}.",
         "I need to tell the site {where} {value}. I'll type it into the {label} field{ac}.",
     ],
@@ -84,8 +84,8 @@ _T: dict[str, list[str]] = {
         "An age is required for {label}; picking one so the form is complete.",
     ],
     "open_popover": [
-        "The travellers button reads \"{summary}\", which does not match the task. Opening it to adjust the numbers.",
-        "The guest summary \"{summary}\" is wrong for this request, so I open the travellers picker.",
+        "The travellers button reads \"{summary}\", but I need {off_text}. Opening it to adjust the numbers.",
+        "The guest summary \"{summary}\" is wrong for this request ({off_text} wanted), so I open the travellers picker.",
     ],
     "close_popover": [
         "The counts now read \"{summary}\", which is what I want. Closing the travellers panel with Done.",
@@ -100,9 +100,9 @@ _T: dict[str, list[str]] = {
         "Checking \"{label}\" since pets are coming along.",
     ],
     "submit": [
-        "Every field the task mentions is filled in. Submitting with \"{label}\".",
-        "The form looks complete: place, dates and travellers match the request. Clicking \"{label}\".",
-        "Nothing left to fill in the search form, so I run the search (\"{label}\").",
+        "Every field the task mentions is filled in ({filled}). Submitting with \"{label}\".",
+        "The form looks complete: {filled}. Clicking \"{label}\".",
+        "Nothing left to fill in the search form, so I run the search (\"{label}\") for {filled}.",
     ],
     "filter": [
         "The results are up. The task wants {want}, and there is a \"{label}\" filter, so I apply it.",
@@ -177,6 +177,11 @@ def explain(move: Move, rng: random.Random) -> str:
     if move.why == "type_place":
         d["ac"] = " and wait for the suggestions" if d.get("autocomplete") else ""
         d["where"] = _WHERE.get(d.get("kind", ""), "")
+    if move.why == "type_place":
+        d["state"] = f"shows \"{d['have']}\" instead" if d.get("have") else "is still empty"
+    if move.why == "open_popover":
+        d["off_text"] = " and ".join(f"{v} {k}" for k, v in (d.get("off") or {}).items()) or "different numbers"
+    d.setdefault("filled", "the details the task gives")
     if move.why == "type_date":
         d["hint_text"] = _HINT.get(d.get("hint", ""), "a date")
     if move.why == "stepper":

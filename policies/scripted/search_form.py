@@ -37,7 +37,7 @@ def form_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
     if goal.trip_type:
         want = "one way" if "one" in clean(goal.trip_type) else "round trip"
         radio = tree.find("radio", "^" + want + "$")
-        if radio is not None and not radio.checked and mem.attempt("trip"):
+        if radio is not None and not radio.checked and mem.attempt(f"trip:{radio.id}"):
             return Move(f"click [{radio.id}]", "trip_type", {"value": radio.name})
     for key in _PLACE_KEYS[goal.product]:
         value = getattr(goal, key)
@@ -57,11 +57,11 @@ def form_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
         return mv
     if goal.cabin:
         cabin = tree.find("combobox", r"^cabin")
-        if cabin is not None and clean(cabin.value) != clean(goal.cabin) and mem.attempt("cabin"):
+        if cabin is not None and clean(cabin.value) != clean(goal.cabin) and mem.attempt(f"cabin:{cabin.id}"):
             return Move(f"type [{cabin.id}] [{goal.cabin}]", "cabin", {"value": goal.cabin})
     if goal.filters.get("pet_friendly"):
         pets = tree.find("checkbox", r"pets")
-        if pets is not None and not pets.checked and mem.attempt("pets"):
+        if pets is not None and not pets.checked and mem.attempt(f"pets:{pets.id}"):
             return Move(f"click [{pets.id}]", "pets", {"label": pets.name})
     return None
 
@@ -71,7 +71,27 @@ def submit_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
     if form is None:
         return None
     buttons = [b for b in tree.find_all("button") if b.index > form.index and _SUBMIT.search(b.name)]
-    if not buttons or not mem.attempt("submit", 3):
+    if not buttons or not mem.attempt(f"submit:{buttons[0].id}", 2) or not mem.attempt("submit", 4):
         return None
     b = buttons[0]
-    return Move(f"click [{b.id}]", "submit", {"label": b.name, "form": form.name})
+    return Move(f"click [{b.id}]", "submit", {"label": b.name, "form": form.name, "filled": describe(goal)})
+
+
+def describe(goal: Goal) -> str:
+    """The search in a few words ("Paris, February 8 - 11, 2 adults"), for the reasoning."""
+    parts = []
+    if goal.location:
+        parts.append(goal.location)
+    if goal.origin and goal.destination:
+        parts.append(f"{goal.origin} to {goal.destination}")
+    first, last = (goal.start, goal.end) if goal.product == "stays" else (goal.depart, goal.ret)
+    if first and last:
+        parts.append(f"{first:%B} {first.day} to {last:%B} {last.day}")
+    elif first:
+        parts.append(f"{first:%B} {first.day}")
+    if goal.product == "stays" and goal.adults:
+        parts.append(f"{goal.adults} adult{'s' if goal.adults != 1 else ''}"
+                     + (f" and {goal.children} child{'ren' if goal.children != 1 else ''}" if goal.children else ""))
+    elif goal.product != "stays" and goal.passengers:
+        parts.append(f"{goal.passengers} passenger{'s' if goal.passengers != 1 else ''}")
+    return ", ".join(parts) or "the search the task describes"

@@ -66,6 +66,8 @@ class ScriptedTeacher:
             mistakes = self.errors.draw(task.task_id, seed)
             goal = mistakes.apply(goal_of(task))
             ep = _Episode(goal, mistakes, self.errors.rng(task.task_id + "#text", seed))
+            if mistakes.wrong_place:
+                ep.mem.quirks.add("wrong_suggestion")
             if mistakes.early_stop:
                 ep.stop_at = mistakes.stop_step(4 + 2 * len(task.constraints))
             self._episodes[key] = ep
