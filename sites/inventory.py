@@ -46,12 +46,10 @@ from typing import Any
 from sites.catalog import site_by_name
 from sites.inventory_build import SITE_BIT, build_inventory, cached_inventory, norm
 from sites.models import AMENITIES, Airport, BusTrip, City, Flight, Itinerary, Listing, RouteOption
+from sites.matching import itinerary as make_itinerary, listing_matches, sort_stays, trip_matches, window
 from sites.pricing import bus_fare, fare, stay_price
 
 __all__ = ["Inventory", "build_inventory", "cached_inventory"]
-
-_WINDOWS = {"morning": (300, 720), "afternoon": (720, 1080), "evening": (1080, 1440), "night": (0, 300)}
-
 
 def _freeze(d: dict | None) -> tuple:
     return tuple(sorted((k, tuple(v) if isinstance(v, list) else v) for k, v in (d or {}).items()))
@@ -213,9 +211,9 @@ class Inventory:
             if guests > cap:
                 continue
             li = self._listing_row(r, checkin, checkout)
-            if _matches(li, filters):
+            if listing_matches(li, filters):
                 out.append(li)
-        return tuple(_sort_stays(out, sort))
+        return tuple(sort_stays(out, sort))
 
     def listing(self, listing_id: int | str, checkin: date | None = None, checkout: date | None = None) -> Listing | None:
         try:
@@ -272,13 +270,13 @@ class Inventory:
         its = []
         for o in outs:
             if return_date is None:
-                its.append(_itin(o, None, cabin, passengers))
+                its.append(make_itinerary(o, None, cabin, passengers))
                 continue
             same = sorted((r for r in rets if r.airline_code == o.airline_code), key=lambda r: r.price)[:2]
             if not same:  # no return on this airline: offer the cheapest mixed-carrier returns
                 same = sorted(rets, key=lambda r: r.price)[:2]
-            its += [_itin(o, r, cabin, passengers) for r in same]
-        its = [i for i in its if _flight_matches(i, f)]
+            its += [make_itinerary(o, r, cabin, passengers) for r in same]
+        its = [i for i in its if trip_matches(i, f)]
         key = {"duration": lambda i: (i.out.dur_min, i.price), "departure": lambda i: (i.out.dep_min, i.price)}
         return tuple(sorted(its, key=key.get(sort, lambda i: (i.price, i.out.dep_min))))
 
@@ -293,7 +291,7 @@ class Inventory:
             return None
         out = self._flight(rows[0], depart, cabin)
         ret = self._flight(rows[1], return_date, cabin) if len(rows) == 2 else None
-        return _itin(out, ret, cabin, passengers)
+        return make_itinerary(out, ret, cabin, passengers)
 
     def flight_pairs(self, site: str) -> list[tuple[str, str]]:
         rows = self._db().execute("SELECT DISTINCT origin, dest FROM flights WHERE sites & ?", (SITE_BIT[site],))
@@ -330,7 +328,7 @@ class Inventory:
         if f.get("max_price") is not None:
             trips = [t for t in trips if t.price <= float(f["max_price"])]
         if f.get("depart_window"):
-            lo, hi = _window(f["depart_window"])
+            lo, hi = window(f["depart_window"])
             trips = [t for t in trips if lo <= t.dep_min < hi]
         key = {"price": lambda t: (t.price, t.dep_min), "duration": lambda t: (t.dur_min, t.dep_min)}
         return sorted(trips, key=key.get(sort, lambda t: (t.dep_min, t.price)))
@@ -363,59 +361,3 @@ class Inventory:
             return None
         return self._route(r) if r else None
 
-
-def _window(w: Any) -> tuple[int, int]:
-    return _WINDOWS[w] if isinstance(w, str) else (int(w[0]), int(w[1]))
-
-
-def _itin(o: Flight, r: Flight | None, cabin: str, passengers: int) -> Itinerary:
-    price = round(o.price + (r.price if r else 0), 2)
-    return Itinerary(key=f"{o.id}-{r.id}" if r else str(o.id), out=o, ret=r, cabin=cabin, passengers=passengers,
-                     price=price, total=round(price * passengers, 2))
-
-
-def _flight_matches(i: Itinerary, f: dict) -> bool:
-    stops = f.get("stops")
-    if stops is not None and i.stops > (0 if stops in ("nonstop", 0, "0") else int(str(stops)[0])):
-        return False
-    al = f.get("airline")
-    if al and not {i.out.airline, *([i.ret.airline] if i.ret else [])} <= ({al} if isinstance(al, str) else set(al)):
-        return False
-    if f.get("max_price") is not None and i.price > float(f["max_price"]):
-        return False
-    if f.get("depart_window"):
-        lo, hi = _window(f["depart_window"])
-        if not lo <= i.out.dep_min < hi:
-            return False
-    return True
-
-
-def _matches(li: Listing, f: dict) -> bool:
-    for k, v in f.items():
-        if k in AMENITIES:
-            if v and not li.amenities.get(k):
-                return False
-        elif k in ("rental_type", "property_type"):
-            if v and li.property_type != str(v).lower():
-                return False
-        elif k == "bedrooms" and v and li.bedrooms < int(v):
-            return False
-        elif k == "min_rating" and v and li.rating < float(v):
-            return False
-        elif k == "star_rating" and v and li.stars < int(v):
-            return False
-        elif k == "max_price" and v and (li.nightly_price or 0) > float(v):
-            return False
-        elif k == "min_price" and v and (li.nightly_price or 0) < float(v):
-            return False
-        elif k == "brand" and v and li.brand != v:
-            return False
-    return True
-
-
-def _sort_stays(items: list[Listing], sort: str) -> list[Listing]:
-    key = {
-        "price": lambda x: (x.nightly_price, x.id), "price_desc": lambda x: (-(x.nightly_price or 0), x.id),
-        "rating": lambda x: (-x.rating, x.id), "stars": lambda x: (-x.stars, -x.rating, x.id),
-    }.get(sort, lambda x: (-(x.rating * 10 + x.reviews ** 0.3), x.id))
-    return sorted(items, key=key)

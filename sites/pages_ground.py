@@ -89,14 +89,12 @@ async def bus_results(request: Request, ctx: SiteCtx) -> Response:
         return ctx.error(request, 404, str(e))
     if not st.origin_id or not st.dest_id:
         return ctx.error(request, 404, "we do not serve one of these stops")
-    all_trips = ctx.inv.search_buses(st.origin_id and ctx.inv.city_by_id(st.origin_id), ctx.inv.city_by_id(st.dest_id),
-                                     st.day, st.passengers)
-    trips = ctx.inv.search_buses(ctx.inv.city_by_id(st.origin_id), ctx.inv.city_by_id(st.dest_id), st.day,
-                                 st.passengers, st.filters(), st.sort)
+    o, d = ctx.inv.city_by_id(st.origin_id), ctx.inv.city_by_id(st.dest_id)
+    all_trips = ctx.inv.search_buses(o, d, st.day, st.passengers)
+    trips = ctx.inv.search_buses(o, d, st.day, st.passengers, st.filters(), st.sort)
     base = _base(st)
     return ctx.render(
-        request, "bus_results.html", "results", bus_facts(ctx, st), st=st, o=ctx.inv.city_by_id(st.origin_id),
-        d=ctx.inv.city_by_id(st.dest_id),
+        request, "bus_results.html", "results", bus_facts(ctx, st), st=st, o=o, d=d,
         cards=[(t, f"/journey-planner/journey/{t.id}?{base}") for t in trips],
         operators=[(op, op in st.operators, bus_url(st.with_(operators=st.operators ^ {op})))
                    for op in sorted({t.operator for t in all_trips})],
@@ -109,7 +107,7 @@ def _trip(request: Request, ctx: SiteCtx, trip_id: Any) -> tuple[BusState, BusTr
     q = request.query_params
     day = parse_date(q.get("departureDate"))
     t = ctx.inv.bus_trip(trip_id, day, to_int(q.get("totalPassengers"), 1, 1, 9)) if day else None
-    if t is None or not (t.day.weekday() >= 0):
+    if t is None:
         raise BadState("we could not find that journey")
     return BusState(t.origin_id, t.dest_id, day, t.passengers), t
 

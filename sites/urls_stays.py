@@ -20,12 +20,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from functools import lru_cache
-from datetime import date
 from typing import Any, Callable
 from urllib.parse import urlencode
 
 from sites.inventory_build import slugify
-from sites.urlstate import BadState, StayState, fmt_date, pack, parse_date, to_float, to_int, unpack
+from sites.urlstate import STAY_SORTS, BadState, StayState, fmt_date, pack, parse_date, to_float, to_int, unpack
 
 AMENITY_IDS = {"wifi": "4", "kitchen": "8", "parking": "9", "pool": "7", "hot_tub": "25", "pet_friendly": "12",
                "ski_in_out": "5", "free_cancellation": "fc", "breakfast": "16"}
@@ -196,12 +195,10 @@ class NfltUrls(StayUrls):
             amenities=frozenset(k for k in kv if k in AMENITY_IDS),
             star_rating=to_int(kv.get("class"), 0, 0, 5), min_rating=to_int(kv.get("review_score"), 0, 0, 100) / 10,
             max_price=to_int(kv.get("price_max"), 0, 0, 100000), property_type=kv.get("ht_id", ""),
-            sort=q.get("order", "recommended") if q.get("order") in StayStateSorts else "recommended",
+            sort=q.get("order", "recommended") if q.get("order") in STAY_SORTS else "recommended",
             page=to_int(q.get("offset"), 0, 0, 9990) // 10 + 1,
         )
 
-
-StayStateSorts = ("recommended", "price", "price_desc", "rating", "stars")
 
 
 class OpaqueStayUrls(StayUrls):
@@ -234,7 +231,7 @@ class OpaqueStayUrls(StayUrls):
                          amenities=frozenset(a for a in d.get("f", []) if a in AMENITY_IDS),
                          star_rating=to_int(d.get("st"), 0, 0, 5), min_rating=to_float(d.get("mr")),
                          max_price=to_int(d.get("mp"), 0, 0, 100000),
-                         sort=d.get("so") if d.get("so") in StayStateSorts else "recommended",
+                         sort=d.get("so") if d.get("so") in STAY_SORTS else "recommended",
                          page=to_int(d.get("p"), 1, 1, 999))
 
 
@@ -393,9 +390,3 @@ STAY_STYLES: dict[str, StayUrls] = {
                              listing_path="/v/{id}", review_path="/v/{id}/request"),
 }
 
-
-def check_dates(st: StayState, today: date) -> None:
-    if st.checkin < today:
-        raise BadState("check-in cannot be in the past")
-    if (st.checkout - st.checkin).days > 30:
-        raise BadState("stays are limited to 30 nights")
