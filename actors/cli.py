@@ -21,10 +21,15 @@ def _run_guarded(fn: Any, *a: Any, **kw: Any) -> Any:
     try:
         return fn(*a, **kw)
     except (ConfigError, PipelineError, FileNotFoundError) as e:
-        _fail(str(e))
+        _fail(str(getattr(e, "cause", None) or e))  # an actor's error arrives wrapped by Ray: show the cause
     except KeyboardInterrupt:
         _fail("interrupted; what was committed stays committed (rerun with --resume)", 130)
     except Exception as e:  # dependency errors (bad task file, unreachable server): one line, not a traceback
+        cause = getattr(e, "cause", None)
+        if type(e).__name__.startswith("RayTaskError") and isinstance(cause, Exception):
+            e = cause  # an actor raised it: report the actor's error, not Ray's wrapper
+        if isinstance(e, (PipelineError, ConfigError)):
+            _fail(str(e))
         if type(e).__module__.split(".")[0] in {"tasks", "sites", "policies", "judge", "webenv", "train",
                                                  "rollwright", "actors", "cluster", "pydantic"}:
             _fail(f"{type(e).__name__}: {e}".splitlines()[0])

@@ -31,6 +31,7 @@ class _Episode:
     pool: int
     traj_ref: Any
     retries: int = 0
+    started: float = field(default_factory=time.monotonic)
 
 
 @dataclass
@@ -123,7 +124,7 @@ class Driver:
     # ---------------------------------------------------------------- results
     def _episode_done(self, ref: Any) -> None:
         import ray
-        from ray.exceptions import RayActorError
+        from ray.exceptions import RayActorError, RayTaskError
 
         ep = self.episodes.pop(ref)
         self.load[ep.pool] -= 1
@@ -136,6 +137,15 @@ class Driver:
                 return
             summary = self._record_lost(ep, f"browser actor died {ep.retries + 1} times: {type(e).__name__}")
             ep.traj_ref = summary.pop("_ref")
+        except RayTaskError as e:  # the actor raised outside the episode boundary: record it, keep going
+            cause = getattr(e, "cause", e)
+            summary = self._record_lost(ep, f"{type(cause).__name__}: {cause}"[:2000])
+            summary["end_reason"] = "actor_error"
+            ep.traj_ref = summary.pop("_ref")
+        self._count(summary)
+        self._to_sink(ep.traj_ref, summary["traj_id"])
+
+    def _count(self, summary: dict[str, Any]) -> None:
         s = self.stats
         s.episodes += 1
         s.steps += summary["steps"]
@@ -143,7 +153,24 @@ class Driver:
         s.statuses[summary["status"]] = s.statuses.get(summary["status"], 0) + 1
         if summary.get("node"):
             s.nodes[summary["node"]] = s.nodes.get(summary["node"], 0) + 1
-        self._to_sink(ep.traj_ref, summary["traj_id"])
+
+    def _overdue(self) -> None:
+        """The driver's own deadline: an episode whose actor never answers (a hung process) is
+        cancelled and recorded as an error, so the run cannot wait forever."""
+        import ray
+
+        f = self.cfg.faults
+        limit = f.episode_timeout_s * f.max_attempts + 120.0
+        now = time.monotonic()
+        for ref, ep in list(self.episodes.items()):
+            if now - ep.started > limit:
+                self.episodes.pop(ref)
+                self.load[ep.pool] -= 1
+                ray.cancel(ref, force=False)
+                summary = self._record_lost(ep, f"no result from the browser actor within {limit:.0f}s")
+                summary["end_reason"] = "driver_deadline"
+                self._count(summary)
+                self._to_sink(summary.pop("_ref"), summary["traj_id"])
 
     def _record_lost(self, ep: _Episode, error: str) -> dict[str, Any]:
         """An episode no actor could finish still gets its record (status error)."""
@@ -213,6 +240,7 @@ class Driver:
                         self._add_done(ref)
                     else:
                         self._flush_done(ref)
+                self._overdue()
                 stalled = self.buffered >= self.cfg.windows.sink_window or (exhausted and not self.episodes
                                                                              and not self.adds)
                 if self.buffered > 0 and not self.flushes and (
