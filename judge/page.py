@@ -25,7 +25,7 @@ _CONTROL_LINE = re.compile(r"^\[[^\]\n]*\] \[(?:" + "|".join(CONTROL_ROLES) + r"
 _KEY_DROP = re.compile(r"[^a-z0-9]")
 
 
-_LINK = re.compile(r"^\[[^\]]*\] \[link\] \[(.*?)\] \[(?:.*?, )?url: ([^\],]*)")
+_LINK = re.compile(r"^\[[^\]]*\] \[link\] \[(.*?)\] \[(?:.*?, )?url: (.*?)(?:, [a-z_-]+: [^\]]*)?\]$")
 _B64 = re.compile(r"[A-Za-z0-9_-]{16,}={0,2}")
 
 

@@ -88,3 +88,61 @@ def test_page_kinds():
     assert page_kind(PageView("http://x.test/search?q=a", "[1] [combobox] [Sort by]")) == "results"
     assert page_kind(PageView("http://x.test/hotel/inn-7", "[1] [button] [Reserve]")) == "listing"
     assert page_kind(PageView("http://x.test/x", "[1] [heading] [Verify you are human]")) == "botcheck"
+
+
+def _b64(d: dict) -> str:
+    import base64
+    import json
+
+    return base64.urlsafe_b64encode(json.dumps(d).encode()).decode().rstrip("=")
+
+
+def test_opaque_url_state_is_decoded():
+    cons = [C(name="location", value="Paris", kind="location"), C(name="start_date", value="2027-02-08", kind="date"),
+            C(name="end_date", value="2027-02-11", kind="date"), C(name="adults", value=2, kind="count"),
+            C(name="pool", value=True, kind="amenity"), C(name="breakfast", value=True, kind="amenity")]
+    state = _b64({"a": 2, "c": "Paris", "f": ["pool"], "i": "2027-02-08", "o": "2027-02-11", "mp": 0})
+    got, _ = _judge(cons, f"http://trivista.test/results?s={state}", "[1] [heading] [Paris: 12 properties found]")
+    assert got == {"location": True, "start_date": True, "end_date": True, "adults": True, "pool": True,
+                   "breakfast": False}
+
+
+def test_link_style_filters_read_from_where_their_links_go():
+    base = "/flights/NYC-LAX/2027-02-08?sort=price"
+    tree = (f"[1] [heading] [New York to Los Angeles: 6 options]\n"
+            f"[2] [link] [Globalink] [url: {base}]\n"                      # applied: its link removes it
+            f"[3] [link] [Polaris Air] [url: {base}&air=GL,PX]\n"
+            f"[4] [link] [Any number of stops] [url: {base}&air=GL]\n"
+            f"[5] [link] [Nonstop only] [url: {base}&air=GL&stops=0]\n"   # single choice: the current URL itself
+            f"[6] [link] [1 stop or fewer] [url: {base}&air=GL&stops=1]")
+    cons = [C(name="airline", value="Globalink", kind="category"), C(name="airline", value="Polaris Air", kind="category"),
+            C(name="stops", value="nonstop", kind="category"), C(name="stops", value="1 stop", kind="category")]
+    v = RuleJudge().judge_sync(task(cons, site="skyscout"), step(0, "", url=f"http://skyscout.test{base}&air=GL&stops=0",
+                                                                 tree=tree))
+    assert [c.matching for c in v.constraints] == [True, False, True, False]
+
+
+def test_review_page_reads_item_attributes_from_its_listing_page():
+    listing = step(0, "click [9]", url="http://x.test/hotel/the-lumen-101013.html?checkin=2027-02-08",
+                   tree="[1] [heading] [The Lumen]\n[2] [StaticText] [Pool: yes]\n[3] [StaticText] [Pet friendly: no]\n"
+                        "[4] [StaticText] [4-star hotel]\n[9] [link] [Book this room] [url: /book/101013]")
+    review = step(1, "stop []", url="http://x.test/book/101013?checkin=2027-02-08",
+                  tree="[1] [heading] [Review and book]\n[2] [StaticText] [The Lumen]\n[3] [StaticText] [Monday, February 8, 2027]")
+    cons = [C(name="pool", value=True, kind="amenity"), C(name="pet_friendly", value=True, kind="amenity"),
+            C(name="star_rating", value=4, kind="rating"), C(name="start_date", value="2027-02-08", kind="date"),
+            C(name="made_selection", value=True, kind="selection")]
+    tk = task(cons)
+    alone = RuleJudge().judge_sync(tk, review)
+    assert [c.matching for c in alone.constraints] == [False, False, False, True, True]
+    seen = RuleJudge().judge_sync(tk, review, [listing])
+    assert [c.matching for c in seen.constraints] == [True, False, True, True, True]
+
+
+def test_a_rejected_search_sets_nothing_whatever_its_url_says():
+    url = "http://x.test/go/stays?location=Savannah&checkin=2027-02-21&adults=2"
+    tree = "[1] [heading] [Harbour-side comfort]\n[2] [alert] []\n[3] [StaticText] [Please choose a destination]\n" \
+           "[4] [search] [Search stays]\n[5] [combobox] [Destination] [value: Savannah]"
+    cons = [C(name="location", value="Savannah", kind="location"), C(name="start_date", value="2027-02-21", kind="date"),
+            C(name="pool", value=False, kind="amenity")]
+    got, _ = _judge(cons, url, tree)
+    assert got == {"location": False, "start_date": False, "pool": True}
