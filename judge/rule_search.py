@@ -24,6 +24,9 @@ from judge.rule_text import (
 from rollwright.schema import Constraint
 
 
+_UNSHOWN_DEFAULT = {"children": 0, "rooms": 1}
+
+
 class SearchChecks:
     """Mixin of `judge.rule_ctx.Ctx`: needs `v`, `locale`, `task`, `searched`."""
 
@@ -199,8 +202,8 @@ class SearchChecks:
                     kids = _count_rx(C.COUNT_NOUNS["children"]).search(body, m.end(), e)
                     found.append(to_int(m.group(1) or m.group(2)) + (to_int(kids.group(1) or kids.group(2)) if kids else 0))
             found = [n for n in found if n is not None]
-            if not found and name == "children":
-                return [0]  # a search that shows its party and no children has none
+            if not found and name in _UNSHOWN_DEFAULT:
+                return [_UNSHOWN_DEFAULT[name]]  # a party shown without children has none; one room unless said
             return found
 
         return [keyed, path, widgets, text]
