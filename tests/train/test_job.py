@@ -84,22 +84,43 @@ def test_adapter_reloads_and_merges(overfit, tiny_model, tokenizer):
 
 
 def test_one_and_two_workers_take_the_same_step(tmp_path, tiny_model):
-    """16 examples = one global batch: same loss before the step, same adapter after it."""
+    """16 examples = one global batch: same loss before the step, same adapter after it.
+
+    The 2-worker run goes through the CLI (`rollwright train ... --workers 2`), end to end.
+    """
     from safetensors.torch import load_file
+    from typer.testing import CliRunner
+
+    from rollwright.cli import app
 
     run = write_run(tmp_path / "run", make_examples(16))
-    out = {}
-    for workers in (1, 2):
-        cfg = TrainConfig(run=run, base_model=str(tiny_model), out=str(tmp_path / f"a{workers}"), workers=workers,
-                          lr=1e-2, lora_dropout=0.0)
-        res = run_training(cfg)
-        out[workers] = ([r for r in res.metrics if "loss" in r],
-                        load_file(f"{res.adapter_path}/adapter_model.safetensors"))
-    (one, w1), (two, w2) = out[1], out[2]
+    cfg = TrainConfig(run=run, base_model=str(tiny_model), out=str(tmp_path / "a1"), lr=1e-2, lora_dropout=0.0)
+    one = [r for r in run_training(cfg).metrics if "loss" in r]
+    cli = CliRunner().invoke(app, ["train", run, "--base-model", str(tiny_model), "--out", str(tmp_path / "a2"),
+                                   "--workers", "2", "--lr", "1e-2", "--lora-dropout", "0"])
+    assert cli.exit_code == 0, cli.output
+    assert "trained 1 steps on 16 'partial' examples" in cli.output
+    with open(tmp_path / "a2" / "metrics.jsonl") as f:
+        two = [r for r in map(json.loads, f) if "loss" in r]
     assert [r["examples"] for r in one] == [r["examples"] for r in two] == [16]
     assert two[0]["loss"] == pytest.approx(one[0]["loss"], rel=1e-5)
     assert two[0]["target_tokens"] == one[0]["target_tokens"]
+    w1 = load_file(tmp_path / "a1" / "adapter_model.safetensors")
+    w2 = load_file(tmp_path / "a2" / "adapter_model.safetensors")
     assert w1.keys() == w2.keys() and len(w1) == 8  # 2 layers x (q, v) x (A, B)
     for k in w1:
         assert (w1[k] - w2[k]).abs().max().item() < 1e-5, k  # gradients averaged over workers, not summed
     assert any(k.endswith("lora_B.weight") and w1[k].abs().max() > 0 for k in w1)  # the step did move B
+
+
+def test_resume_continues_after_the_last_checkpoint(overfit):
+    """`--resume` in a new run: a second epoch starts from the finished run's last checkpoint (step 8)."""
+    cfg, first = overfit
+    again = cfg.model_copy(update={"resume": True, "epochs": 2, "max_steps": 9, "crash_at_step": None,
+                                   "merge": False})
+    res = run_training(again)
+    starts = [r["step"] for r in res.metrics if r.get("event") == "start"]
+    assert starts == [0, 2, 8] and res.resumed_from_step == 8
+    steps = [r for r in res.metrics if "loss" in r]
+    assert [r["step"] for r in steps] == list(range(1, 10)) and steps[-1]["epoch"] == 1
+    assert steps[-1]["loss"] < steps[0]["loss"]
