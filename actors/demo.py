@@ -43,7 +43,7 @@ def _train_and_eval(out: str, concurrency: int, eval_tasks: int) -> dict[str, An
     if base is None:
         return {"skipped": "no offline base model (tests/support/tiny_model.py is missing)"}
     t0 = time.monotonic()
-    res = run_training(TrainConfig(run=out, base_model=base, out=f"{out}/student", max_steps=8, global_batch=4,
+    res = run_training(TrainConfig(run=out, base_model=base, out=f"{out}/student", max_steps=6, global_batch=4,
                                    micro_batch=2, max_len=1024))
     train_s = time.monotonic() - t0
     from actors.evaluate import run_eval
