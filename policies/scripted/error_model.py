@@ -30,13 +30,13 @@ from policies.scripted.goals import Goal
 @dataclass(frozen=True)
 class ErrorModel:
     name: str = "default"
-    date_off: float = 0.4
-    skip_filter: float = 0.55
-    wrong_count: float = 0.45
-    wrong_pick: float = 0.4
+    date_off: float = 0.55
+    skip_filter: float = 0.6
+    wrong_count: float = 0.5
+    wrong_pick: float = 0.45
     stray_click: float = 0.2
-    early_stop: float = 0.25
-    wrong_place: float = 0.12
+    early_stop: float = 0.3
+    wrong_place: float = 0.15
 
     @classmethod
     def profile(cls, name: str) -> ErrorModel:

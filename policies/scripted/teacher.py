@@ -49,7 +49,7 @@ class _Episode:
 class ScriptedTeacher:
     """A Policy (policies.base): `await act(task, observation, history) -> Decision`."""
 
-    def __init__(self, errors: ErrorModel | str | None = "default", seed: int = 0, **_: Any):
+    def __init__(self, errors: ErrorModel | str | None = "default", seed: int = 0):
         if errors is None:
             errors = "off"
         self.errors = ErrorModel.profile(errors) if isinstance(errors, str) else errors

@@ -25,7 +25,7 @@ def hardest_per_site(tasks):
 async def test_errors_off_solves_one_task_on_every_site(sites_server, sites_browser, arena_tasks):
     sample = hardest_per_site(arena_tasks)
     assert len(sample) == 20
-    outs = await run_tasks(sites_server, sites_browser, sample, ScriptedTeacher(errors="off"), concurrency=3)
+    outs = await run_tasks(sites_server, sites_browser, sample, ScriptedTeacher(errors="off"), concurrency=5)
     failed = [(o.task.task_id, o.unmet, [s.action for s in o.traj.steps]) for o in outs if o.csr < 1.0]
     assert len(failed) <= 1, failed  # the brief's bar is 90%; bench/teacher.py measures all 120
     for o in outs:
@@ -43,26 +43,24 @@ def only(**kw) -> ErrorModel:
     return ErrorModel(name="only-" + "-".join(kw), **{**base, **kw})
 
 
-async def test_a_forced_date_mistake_costs_exactly_that_constraint(sites_server, sites_browser, arena_tasks):
-    task = next(t for t in arena_tasks if t.site == "staylane" and t.difficulty == "hard")
-    teacher = ScriptedTeacher(errors=only(date_off=1.0))
-    assert teacher.name == "scripted:only-date_off"
-    (o,) = await run_tasks(sites_server, sites_browser, [task], teacher)
-    n = len(task.constraints)
-    assert o.csr == pytest.approx((n - 1) / n), o.unmet
-    assert len(o.unmet) == 1 and o.unmet[0].split("=")[0] in ("start_date", "end_date")
-
-
-async def test_a_skipped_filter_on_a_search_task_is_missing_from_the_results(sites_server, sites_browser,
-                                                                             arena_tasks):
+async def test_forced_mistakes_cost_exactly_their_constraints(sites_server, sites_browser, arena_tasks):
+    """A date one day off plus a forgotten filter, on a search task: the oracle misses those two, nothing else."""
     from policies.scripted import goal_of
 
     picked = next(t for t in arena_tasks if t.site == "staylane" and len(goal_of(t).filters) >= 2)
     # the same task as a plain search (no listing to open): the filters must show on the results page
     task = picked.model_copy(update={"task_id": picked.task_id + "-search", "constraints": [
         c for c in picked.constraints if c.name != "made_selection"]})
-    (o,) = await run_tasks(sites_server, sites_browser, [task], ScriptedTeacher(errors=only(skip_filter=1.0)))
-    assert 0 < o.csr < 1 and len(o.unmet) == 1 and o.unmet[0].split("=")[0] in goal_of(task).filters
+    teacher = ScriptedTeacher(errors=only(date_off=1.0, skip_filter=1.0))
+    assert teacher.name == "scripted:only-date_off-skip_filter"
+    (o,) = await run_tasks(sites_server, sites_browser, [task], teacher)
+    n = len(task.constraints)
+    assert o.csr == pytest.approx((n - 2) / n), o.unmet
+    unmet = [u.split("=")[0] for u in o.unmet]
+    dates = [u for u in unmet if u in ("start_date", "end_date")]
+    others = [u for u in unmet if u not in dates]
+    assert len(dates) == 1 and len(others) == 1 and others[0] in goal_of(task).filters, o.unmet
+    assert set(teacher.mistakes_for(task).applied) and o.traj.policy == teacher.name
 
 
 async def test_default_profile_is_seeded_and_labelled(sites_server, sites_browser, arena_tasks):
