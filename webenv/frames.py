@@ -21,7 +21,7 @@ _SNAPSHOT_ARGS = {"computedStyles": ["cursor"]}
 _MARK = "__rwClickListeners"
 # Runs before any page script in every frame: counts click-type listeners added to elements, so the
 # cheap check below knows whether a DOMSnapshot (which sees them) is worth taking.
-CLICK_COUNTER_JS = """(() => {
+CLICK_COUNTER_JS = """(() => { try {
   const types = new Set(['click', 'mousedown', 'mouseup', 'pointerdown', 'pointerup', 'touchstart']);
   const add = EventTarget.prototype.addEventListener;
   Object.defineProperty(window, '%s', {value: {n: 0}, enumerable: false});
@@ -30,14 +30,14 @@ CLICK_COUNTER_JS = """(() => {
     if (types.has(type) && this instanceof Element) counter.n++;
     return add.call(this, type, ...rest);
   };
-})();""" % (_MARK, _MARK)
+} catch (e) { /* a page that locked these down: no counter, so the snapshot is always taken */ } })();""" % (_MARK, _MARK)
 # True when some element without a role of its own may be clickable (listener, on* handler,
 # cursor: pointer outside links and controls), in this frame or a same-process frame below it.
 _MAY_HAVE_CLICKABLES_JS = """(() => {
   const docs = [document];
   for (let i = 0; i < docs.length; i++) {
     let w;
-    try { w = docs[i].defaultView; if (w && w['%s'] && w['%s'].n > 0) return true; } catch (e) { return true; }
+    try { w = docs[i].defaultView; if (!w || !w['%s'] || w['%s'].n > 0) return true; } catch (e) { return true; }
     for (const f of docs[i].querySelectorAll('iframe, frame')) {
       try { if (f.contentDocument) docs.push(f.contentDocument); } catch (e) { /* another process */ }
     }
@@ -60,6 +60,13 @@ def _walk(tree: dict, parent: str | None = None):
         yield from _walk(c, fr["id"])
 
 
+def _root_name(frame: FrameAX) -> str:
+    for n in frame.nodes:
+        if "parentId" not in n:
+            return (n.get("name") or {}).get("value") or ""
+    return ""
+
+
 class PageReader:
     """Tree text for one Playwright page; holds its CDP sessions."""
 
@@ -71,6 +78,7 @@ class PageReader:
         self._next_key = 2
         self._trees: dict[str, list[tuple[str, str | None]]] = {}
         self.frame_count = 0
+        self.title = ""  # the top document's title (its root's name), as of the last read
         for event in ("frameattached", "framedetached", "framenavigated"):
             page.on(event, self._frames_changed)
 
@@ -190,6 +198,7 @@ class PageReader:
             fx.owner_key, fx.owner_bid = owner
             frames.append(fx)
         self.frame_count = len(frames)
+        self.title = _root_name(frames[0]) if frames else ""
         return render(frames, max_chars)
 
     async def detach(self) -> None:

@@ -164,19 +164,26 @@ class Session:
         if refused:  # the page went somewhere refused on its own, between steps
             self._pending_error = "; ".join(x for x in (self._pending_error, *refused) if x)
         # the tree, the tab titles and the screenshot are independent: one round trip's wait, not three
-        calls = [self._reader[page].read(max_chars=max_chars or self.max_tree_chars, clickables=self.clickables),
-                 self._tabs()]
+        reader = self._reader[page]
+        calls = [reader.read(max_chars=max_chars or self.max_tree_chars, clickables=self.clickables),
+                 self._tabs(skip=page)]
         if screenshot:
             kind = "jpeg" if screenshot in ("jpeg", "jpg") else "png"
             calls.append(page.screenshot(type=kind, **({"quality": int(quality)} if kind == "jpeg" else {})))
         done = await asyncio.gather(*calls)
         (text, truncated, _), tabs = done[0], done[1]
         shot = done[2] if screenshot else None
-        title = next((t.title for t in tabs if t.active), "")
+        title = reader.title  # the tree's root is named by the title: no extra round trip
+        for t in tabs:
+            if t.active:
+                t.title = title
         return Observation(url=page.url, title=title, tabs=tabs, axtree=text, screenshot=shot, truncated=truncated)
 
-    async def _tabs(self) -> list[Tab]:
-        titles = await asyncio.gather(*(p.title() for p in self.pages), return_exceptions=True)
+    async def _tabs(self, skip: Any = None) -> list[Tab]:
+        """Tabs in opening order; the title of `skip` is left empty for the caller to fill."""
+        titles = await asyncio.gather(*(p.title() for p in self.pages if p is not skip), return_exceptions=True)
+        it = iter(titles)
+        titles = ["" if p is skip else next(it) for p in self.pages]
         return [Tab(title=t if isinstance(t, str) else "", url=p.url, active=p is self.active)
                 for p, t in zip(self.pages, titles)]
 

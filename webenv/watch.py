@@ -23,6 +23,8 @@ class PageWatch:
         self.closed = False
         self.refused: list[str] = []  # main-frame navigations the policy refused, since last read
         self.downloads: list[str] = []
+        # a tab the site opened may have started loading before these listeners existed
+        self.fresh = True
         self._changed = asyncio.Event()
         page.on("request", self._on_request)
         page.on("requestfinished", self._on_done)
@@ -77,6 +79,12 @@ class PageWatch:
     async def settle(self, cap_s: float) -> bool:
         """Wait for no navigation pending and no request in flight; True if reached within cap_s."""
         deadline = time.monotonic() + max(cap_s, 0.0)
+        if self.fresh:
+            self.fresh = False
+            try:  # Playwright knows whether the load already happened
+                await asyncio.wait_for(self.page.wait_for_load_state("load"), max(cap_s, 0.0))
+            except Exception:
+                return False
         while not (self.quiet() or self.crashed or self.closed):
             left = deadline - time.monotonic()
             if left <= 0:
