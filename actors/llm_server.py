@@ -37,10 +37,14 @@ class LLMServerImpl:
 
     async def start(self) -> dict[str, Any]:
         """Starts the process and waits until healthy; returns its URL and model."""
-        try:
-            await asyncio.to_thread(self.proc.start, True)
-        except Exception as e:
-            raise ServerFailed(str(e)) from None
+        for attempt in range(3):  # a server that dies while starting gets two more tries
+            try:
+                await asyncio.to_thread(self.proc.start, True)
+                break
+            except Exception as e:
+                if attempt == 2:
+                    raise ServerFailed(str(e)) from None
+                self.restarts += 1
         if self._watch is None:
             self._watch = asyncio.get_running_loop().create_task(self._watchdog())
         return self.info()

@@ -19,6 +19,17 @@ from rollwright.config import CollectConfig
 from rollwright.store import RunStore
 
 
+def _healthy(pid: int) -> bool:
+    import httpx
+
+    cmd = psutil.Process(pid).cmdline()
+    port = cmd[cmd.index("--port") + 1]
+    try:
+        return httpx.get(f"http://127.0.0.1:{port}/health", timeout=1, trust_env=False).status_code == 200
+    except httpx.HTTPError:
+        return False
+
+
 def _server_pids(model: str) -> set[int]:
     out = set()
     for p in psutil.process_iter(["cmdline"]):
@@ -49,7 +60,9 @@ def test_killed_server_is_restarted_and_episodes_complete(ray_session, walk_site
     first = _server_pids(model)
     assert first, "the LLMServer actor never started transformers serve"
     store = RunStore(str(tmp_path / "r"))
-    time.sleep(1.0)  # requests in flight
+    while not all(_healthy(p) for p in first) and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)  # the pools are up and asking: requests in flight
     for pid in first:
         os.kill(pid, signal.SIGKILL)
     restarted: set[int] = set()

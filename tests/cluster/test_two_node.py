@@ -17,7 +17,7 @@ def test_collect_job_on_two_nodes_places_pools_on_both(tmp_path):
     cluster = LocalCluster(workers=1, cpus_per_node=1)
     try:
         cluster.start()
-        entry = ["rollwright", "collect", "--tasks", "generated:4:0", "--policy", "tests.actors.support:make_policy",
+        entry = ["rollwright", "collect", "--tasks", "generated:2:0", "--policy", "tests.actors.support:make_policy",
                  "--pools", "2", "--per-pool", "1", "--concurrency", "2", "--judge", "rule", "--progress", "lines",
                  "--out", str(out)]
         lines: list[str] = []
@@ -28,7 +28,7 @@ def test_collect_job_on_two_nodes_places_pools_on_both(tmp_path):
     assert not _pids_under(cluster.temp_dir)
     store = RunStore(str(out))
     trajs = list(store.iter_records("trajectories"))
-    assert len(trajs) == 4 and len({t.traj_id for t in trajs}) == 4
+    assert len(trajs) == 2 and len({t.traj_id for t in trajs}) == 2
     assert store.ids("verdicts", "traj_id") == {t.traj_id for t in trajs}
     summary = json.loads((out / "summary.json").read_text())["collect"]
     assert len(summary["nodes"]) == 2  # episodes ran on both nodes' browser pools

@@ -217,3 +217,10 @@ def test_pagination_and_sort_links(client, server):
     p2 = client.get("staylane", style.results(st.with_(page=2), inv.city("Paris")))
     assert items[spec.page_size].name in p2.text and items[0].name not in p2.text
     assert client.state.facts["location"] == "Paris" and client.state.kind == "results"
+
+
+def test_a_taken_port_is_one_clear_error(server):
+    from sites.errors import ServerStartError
+
+    with pytest.raises(ServerStartError, match=f"cannot listen on 127.0.0.1:{server.port}"):
+        SitesServer(port=server.port, today=TODAY).start()

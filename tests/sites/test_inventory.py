@@ -141,3 +141,14 @@ def test_catalog_mix():
     for s in SITES:
         assert s.constraints <= set(CONSTRAINT_KINDS), s.name
         assert set(s.filters) <= s.constraints, s.name
+
+
+def test_items_exist_only_on_days_they_run(inv):
+    db = sqlite3.connect(inv.path)
+    fid, mask = db.execute("SELECT id, days_mask FROM flights WHERE days_mask != 127 LIMIT 1").fetchone()
+    off = next(TODAY + timedelta(i) for i in range(7) if not mask & (1 << (TODAY + timedelta(i)).weekday()))
+    on = next(TODAY + timedelta(i) for i in range(7) if mask & (1 << (TODAY + timedelta(i)).weekday()))
+    assert inv.itinerary(str(fid), off) is None and inv.itinerary(str(fid), on).out.id == fid
+    tid, tmask = db.execute("SELECT id, days_mask FROM bus_trips WHERE days_mask != 127 LIMIT 1").fetchone()
+    off = next(TODAY + timedelta(i) for i in range(7) if not tmask & (1 << (TODAY + timedelta(i)).weekday()))
+    assert inv.bus_trip(tid, off) is None

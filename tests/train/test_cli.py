@@ -48,6 +48,7 @@ def test_no_rows_of_the_chosen_dataset(tmp_path, tiny_model):
     (["--workers", "3"], "not divisible by 3 workers"),
     (["--strategy", "fsdp"], "fsdp needs GPUs"),
     (["--resume"], "nothing to resume"),
+    (["--dataset", "all"], "no 'all' examples"),  # only rows curated as 'all' count, not every row
 ])
 def test_bad_options(tmp_path, tiny_model, args, says):
     run = write_run(tmp_path / "run", make_examples(4))
