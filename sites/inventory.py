@@ -289,6 +289,12 @@ class Inventory:
         rows = [self._db().execute("SELECT * FROM flights WHERE id = ?", (i,)).fetchone() for i in ids[:2]]
         if not rows or any(r is None for r in rows) or (len(rows) == 2 and return_date is None):
             return None
+        days = [depart, return_date][: len(rows)]
+        if any(not r[9] & (1 << d.weekday()) for r, d in zip(rows, days)):
+            return None  # that flight does not fly on that day
+        city = {code: a.city_id for code, a in self._airports.items()}
+        if len(rows) == 2 and (city[rows[1][3]], city[rows[1][4]]) != (city[rows[0][4]], city[rows[0][3]]):
+            return None  # the "return" does not fly back between the same two cities
         out = self._flight(rows[0], depart, cabin)
         ret = self._flight(rows[1], return_date, cabin) if len(rows) == 2 else None
         return make_itinerary(out, ret, cabin, passengers)
@@ -338,7 +344,7 @@ class Inventory:
             r = self._db().execute("SELECT * FROM bus_trips WHERE id = ?", (int(trip_id),)).fetchone()
         except (TypeError, ValueError):
             return None
-        return self._bus(r, day, passengers) if r else None
+        return self._bus(r, day, passengers) if r and r[8] & (1 << day.weekday()) else None
 
     # ------------------------------------------------------------ multimodal routes
     def _route(self, r: tuple) -> RouteOption:

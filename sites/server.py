@@ -94,7 +94,12 @@ class SitesServer:
 
         from sites.app import build_oracle_app, build_sites_app
 
-        socks = [_bind(self.bind_host, self._want[0]), _bind("127.0.0.1", self._want[1])]
+        first = _bind(self.bind_host, self._want[0])
+        try:
+            socks = [first, _bind("127.0.0.1", self._want[1])]
+        except ServerStartError:
+            first.close()
+            raise
         self.port, self.oracle_port = socks[0].getsockname()[1], socks[1].getsockname()[1]
         apps = [build_sites_app(self.inventory, self.oracle, self.faults, self.realism),
                 build_oracle_app(self.oracle, self.faults)]

@@ -152,3 +152,11 @@ def test_items_exist_only_on_days_they_run(inv):
     tid, tmask = db.execute("SELECT id, days_mask FROM bus_trips WHERE days_mask != 127 LIMIT 1").fetchone()
     off = next(TODAY + timedelta(i) for i in range(7) if not tmask & (1 << (TODAY + timedelta(i)).weekday()))
     assert inv.bus_trip(tid, off) is None
+
+
+def test_a_return_must_fly_back(inv):
+    d = TODAY + timedelta(days=30)
+    it = inv.search_flights("wingfinder", "NYC", "LAX", d, d + timedelta(3))[0]
+    assert inv.itinerary(it.key, d, d + timedelta(3)) is not None
+    out_only = inv.search_flights("wingfinder", "NYC", "LAX", d + timedelta(3))[0]
+    assert inv.itinerary(f"{it.out.id}-{out_only.out.id}", d, d + timedelta(3)) is None
