@@ -96,7 +96,7 @@ async def main(args: argparse.Namespace) -> None:
     from webenv import Browser
 
     with SitesServer(port=0, oracle_port=0, today=TODAY, seed=0) as server:
-        tasks = for_port(load_tasks("bookingarena-local", today=TODAY), server.port)
+        tasks = for_port(load_tasks(args.tasks, today=TODAY), server.port)
         if args.sites:
             tasks = [t for t in tasks if t.site in args.sites.split(",")]
         tasks = tasks[:args.limit] if args.limit else tasks
@@ -123,6 +123,7 @@ async def main(args: argparse.Namespace) -> None:
 def cli() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--profiles", default="off,default", help="comma-separated error profiles")
+    p.add_argument("--tasks", default="bookingarena-local", help="a task-set spec (tasks.sets.load_tasks)")
     p.add_argument("--limit", type=int, default=0)
     p.add_argument("--sites", default="", help="comma-separated site names")
     p.add_argument("--concurrency", type=int, default=3)

@@ -26,6 +26,7 @@ class Memory:
     back_steps: int = 0
     steps: int = 0
     last_action: str = ""
+    last_filter: str = ""  # label of the filter the last step applied (to undo one that empties the list)
     quirks: set[str] = field(default_factory=set)  # mistakes the plans carry out themselves (error model)
     stray_done: bool = False
     opened: set[str] = field(default_factory=set)  # listing names already opened

@@ -77,10 +77,17 @@ def next_move(tree: Tree, goal: Goal, mem: Memory, *, strict_pick: bool = True) 
 
 
 def results_move(tree: Tree, goal: Goal, mem: Memory, strict_pick: bool) -> Move:
+    found = cards(tree)
+    if not found and goal.select and mem.last_filter and mem.back_steps < 2:
+        # the last filter emptied the list: step back to the page before it and go on without it
+        mem.back_steps += 1
+        label, mem.last_filter = mem.last_filter, ""
+        return Move("go_back", "undo_filter", {"label": label, "heading": _heading(tree)})
     mv = filter_move(tree, goal, mem)
     if mv is not None:
+        mem.last_filter = mv.detail.get("label", "")
         return mv
-    found = cards(tree)
+    mem.last_filter = ""
     if not goal.select:
         return Move(f"stop [{_heading(tree)}]", "stop_results", {"count": len(found), "heading": _heading(tree)},
                     done=True)

@@ -142,6 +142,10 @@ _T: dict[str, list[str]] = {
     "stop_empty": [
         "No results are left to choose from ({heading}). I'll stop here.",
     ],
+    "undo_filter": [
+        "With the \"{label}\" filter on, nothing is left ({heading}). Going back to the list before it; I'll choose among those results myself.",
+        "No results survive the \"{label}\" filter. I'll return to the previous results and check the cards by hand instead.",
+    ],
     "go_back": [
         "This page ({title}) is not where I need to be. Going back.",
         "I ended up on {title}, which does not help with the task. Returning to the previous page.",

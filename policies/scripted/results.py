@@ -51,7 +51,7 @@ def filter_move(tree: Tree, goal: Goal, mem: Memory) -> Move | None:
     for name, value in goal.filters.items():
         if name in mem.applied:
             continue
-        mv = _one_filter(tree, controls, name, value, mem)
+        mv = _one_filter(tree, controls, name, value, mem, goal.select)
         mem.applied.add(name)  # one try per filter: applied now, or not offered by this site
         if mv is not None:
             return mv
@@ -62,7 +62,7 @@ def _pick_control(controls: list[Node], ok) -> Node | None:
     return next((c for c in controls if ok(_cfold(c.name))), None)
 
 
-def _one_filter(tree: Tree, controls: list[Node], name: str, value, mem: Memory) -> Move | None:
+def _one_filter(tree: Tree, controls: list[Node], name: str, value, mem: Memory, select: bool) -> Move | None:
     detail = {"filter": name, "value": value}
     if name in AMENITIES:
         words = {_cfold(w) for w in AMENITY_WORDS.get(name, (name.replace("_", " "),))}
@@ -90,8 +90,16 @@ def _one_filter(tree: Tree, controls: list[Node], name: str, value, mem: Memory)
                 return None
             return Move(f"type [{box.id}] [{int(float(value))}]", "price_box", {**detail, "label": box.name})
         opts = [(p, x) for x in controls if x.role == "link" and re.match(r"^(under|up to|below|max)\b", x.name, re.I)
-                and (p := _money(x.name)) is not None and p <= float(value)]
-        c = max(opts, key=lambda p: p[0])[1] if opts else None
+                and (p := _money(x.name)) is not None]
+        exact = [o for o in opts if o[0] == float(value)]
+        if select:
+            # the listing's own price is what counts: a wider bucket keeps choices, the cards are checked anyway
+            wider = [o for o in opts if o[0] >= float(value)]
+            c = (exact or [min(wider, key=lambda o: o[0])] if wider else [None])[0]
+            c = c[1] if c is not None else None
+        else:
+            within = [o for o in opts if o[0] <= float(value)]
+            c = max(within, key=lambda o: o[0])[1] if within else None
     else:
         c = None
     if c is None:
