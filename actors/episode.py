@@ -10,6 +10,9 @@ difference measured is Ray. What it adds around `policies.episode.run_episode`:
     records status `error`;
   - a bot-check page the agent does not leave within `blocked_after`
     observations ends the episode as `blocked`;
+  - every `recycle_after` episodes Chromium is restarted once the episodes in
+    flight have drained (measured: a browser grows by tens of MiB per few
+    hundred contexts it has held, so without this memory creeps with run size);
   - anything else an episode raises is recorded on its trajectory.
 """
 
@@ -107,6 +110,10 @@ class EpisodeRunner:
         self._lock = asyncio.Lock()
         self.crashes = 0
         self._oracle_client: Any = None
+        self._active = 0
+        self._since_start = 0
+        self._idle = asyncio.Condition()
+        self.recycled = 0
 
     async def start(self) -> None:
         from webenv import Browser
@@ -123,11 +130,11 @@ class EpisodeRunner:
                 pass
             self._cm = self.browser = None
 
-    async def _recover(self, gen: int) -> None:
+    async def _recover(self, gen: int, crash: bool = True) -> None:
         async with self._lock:
             if gen != self._gen:
                 return  # another episode already restarted it
-            self.crashes += 1
+            self.crashes += int(crash)
             try:
                 await asyncio.wait_for(self.browser.restart(), 120)
                 self._gen += 1
@@ -184,8 +191,30 @@ class EpisodeRunner:
                           policy=self.policy.name, seed=ep.seed, attempt=attempt, status=status,
                           end_reason=reason, error=error)
 
+    async def _maybe_recycle(self) -> None:
+        n = self.spec.recycle_after
+        if not n or self._since_start < n:
+            return
+        async with self._idle:
+            await self._idle.wait_for(lambda: self._active == 0 or self._since_start < n)
+            if self._since_start >= n and self.browser is not None:
+                self._since_start = 0
+                self.recycled += 1
+                await self._recover(self._gen, crash=False)
+
     async def run(self, ep: EpisodeSpec) -> tuple[Trajectory, int]:
         """The episode's final trajectory and how many browser crashes it went through."""
+        await self._maybe_recycle()
+        self._active += 1
+        self._since_start += 1
+        try:
+            return await self._run(ep)
+        finally:
+            self._active -= 1
+            async with self._idle:
+                self._idle.notify_all()
+
+    async def _run(self, ep: EpisodeSpec) -> tuple[Trajectory, int]:
         from webenv import BrowserCrashed
 
         attempt, crashes = ep.attempt, 0

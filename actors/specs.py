@@ -38,6 +38,7 @@ class PoolSpec(BaseModel):
     episode_timeout_s: float = 900.0
     max_attempts: int = 3
     blocked_after: int = 3
+    recycle_after: int = 100
     chromium: str = "/usr/bin/chromium"
 
 

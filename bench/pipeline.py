@@ -99,7 +99,15 @@ def ray_collect(tasks: list[Any], info: dict[str, Any], concurrency: int, max_st
 
 
 # ---------------------------------------------------------------- 2. memory, 1,000 tasks vs 100
-def tree_pss(pid: int) -> int:
+def _kind(p: Any) -> str:
+    cmd = " ".join(p.cmdline()[:3])
+    for key in ("gcs_server", "raylet", "chromium", "playwright", "dashboard", "log_monitor"):
+        if key in cmd:
+            return key
+    return p.name() if p.name().startswith("ray::") else ("driver" if "_child_collect" in cmd else p.name())
+
+
+def tree_pss(pid: int, by_kind: dict[str, int] | None = None) -> int:
     import psutil
 
     total = 0
@@ -109,7 +117,11 @@ def tree_pss(pid: int) -> int:
         return 0
     for p in procs:
         try:
-            total += p.memory_full_info().pss
+            v = p.memory_full_info().pss
+            total += v
+            if by_kind is not None:
+                k = _kind(p)
+                by_kind[k] = by_kind.get(k, 0) + v
         except psutil.Error:
             pass
     return total
@@ -122,15 +134,17 @@ def peak_collect_pss(n: int, port_info: dict[str, Any], concurrency: int) -> dic
             "_child_collect(%d, json.loads(sys.argv[1]), %r, %d)\n") % (str(ROOT), n, out, concurrency)
     proc = subprocess.Popen([sys.executable, "-c", code, json.dumps(port_info)], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    peak, samples = 0, []
+    peak, samples, at_peak = 0, [], {}
     stop = threading.Event()
 
     def sample() -> None:
-        nonlocal peak
+        nonlocal peak, at_peak
         while not stop.is_set():
-            v = tree_pss(proc.pid)
+            kinds: dict[str, int] = {}
+            v = tree_pss(proc.pid, kinds)
             samples.append(v)
-            peak = max(peak, v)
+            if v > peak:
+                peak, at_peak = v, kinds
             time.sleep(0.5)
 
     th = threading.Thread(target=sample, daemon=True)
@@ -141,7 +155,8 @@ def peak_collect_pss(n: int, port_info: dict[str, Any], concurrency: int) -> dic
     if proc.returncode != 0:
         raise RuntimeError(log[-2000:])
     summary = json.loads(log.strip().splitlines()[-1])
-    return {"tasks": n, "peak_pss_mib": peak / 2**20, "episodes": summary["episodes"], "wall_s": summary["wall_s"]}
+    return {"tasks": n, "peak_pss_mib": peak / 2**20, "episodes": summary["episodes"], "wall_s": summary["wall_s"],
+            "at_peak_mib": {k: round(v / 2**20, 1) for k, v in sorted(at_peak.items(), key=lambda kv: -kv[1])}}
 
 
 def _child_collect(n: int, info: dict[str, Any], out: str, concurrency: int) -> None:
@@ -191,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--big", type=int, default=1000)
     ap.add_argument("--small", type=int, default=100)
     ap.add_argument("--skip-memory", action="store_true")
+    ap.add_argument("--memory-only", action="store_true")
     a = ap.parse_args(argv)
     os.chdir(ROOT)
     from actors.runtime import init_ray
@@ -198,6 +214,11 @@ def main(argv: list[str] | None = None) -> int:
     sites, info = start_sites()
     try:
         tasks = _tasks(f"generated:{a.tasks}:3", info["port"])
+        if a.memory_only:
+            small = peak_collect_pss(a.small, info, 8)
+            big = peak_collect_pss(a.big, info, 8)
+            print(json.dumps({"small": small, "big": big, "ratio": big["peak_pss_mib"] / small["peak_pss_mib"]}))
+            return 0
         plain = asyncio.run(plain_loop(tasks, info, a.concurrency, a.max_steps))
         init_ray(None)
         with tempfile.TemporaryDirectory(prefix="rw-bench-") as out:

@@ -33,6 +33,8 @@ class FaultConfig(_Model):
     actor_retries: int = Field(3, ge=0, description="times an episode is resubmitted after its actor died")
     actor_restarts: int = Field(5, ge=0, description="max_restarts of a browser-pool actor")
     blocked_after: int = Field(3, ge=1, description="consecutive bot-check observations that end an episode as blocked")
+    recycle_after: int = Field(100, ge=0, description="restart a pool's Chromium after this many episodes (0: never); "
+                                                     "a long-lived browser grows with every context it has held")
 
 
 class WindowConfig(_Model):
