@@ -25,6 +25,10 @@ import tempfile
 import time
 
 RESULTS = pathlib.Path(__file__).with_name("RESULTS.md")
+NOTE = ('- reading: the job keeps up with the plain loop because Ray Data tokenizes in its own processes while the work'
+        'er trains (the plain loop tokenizes inline); 1 -> 2 workers is bounded by 2 cores shared with ~40 other runnab'
+        'le processes, and start-up (worker processes importing torch/transformers/peft) dominates wall time at this si'
+        'ze. Rerun on an idle machine for cleaner ratios.')
 ACTIONS = ["click [12]", "type [7] [Paris]", "click [31]", "hover [5]", "go_back", "stop [done]"]
 
 
@@ -154,6 +158,7 @@ def run(n_examples: int, hidden: int, layers: int) -> str:
         f"- Ray Train, 2 workers: {two['tokens_per_s']:,.0f} tokens/s -> speed-up 1 -> 2 workers "
         f"**{two['tokens_per_s'] / one['tokens_per_s']:.2f}x** on 2 shared cores; start-up {two['startup_s']:.1f}s, "
         f"wall {two['wall_s']:.1f}s",
+        NOTE,
     ]
     return "\n".join(lines)
 

@@ -21,7 +21,7 @@ class TrainConfig(BaseModel):
     base_model: str = Field(description="path of a Hugging Face causal LM directory (no hub downloads)")
     out: str = Field(description="where the adapter (or the full model) is written")
     dataset: Literal["partial", "success", "all"] = Field(
-        default="partial", description="which rows of the Example `dataset` column to train on")
+        default="partial", description="train on the rows whose Example `dataset` column equals this")
     workers: int = Field(default=1, ge=1, description="Ray Train workers")
     gpus_per_worker: float = Field(default=0.0, ge=0, description="0 trains on CPU with gloo")
     cpus_per_worker: int = Field(default=1, ge=1, description="CPUs (and torch threads) per worker")

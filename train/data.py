@@ -1,8 +1,9 @@
 """The run's Example shards as a streaming Ray Dataset of token sequences.
 
 Pipeline: `read_parquet` on the shards the run's manifest lists (never a
-directory glob, so an uncommitted shard is never read) -> keep the chosen data
-set -> a global shuffle that reseeds every epoch (reproducible from `seed`) ->
+directory glob, so an uncommitted shard is never read) -> keep the rows of the
+chosen data set (`dataset` column equal to it: `rollwright curate --dataset X`
+writes its rows labelled X, so "all" means the rows curated as "all") -> a global shuffle that reseeds every epoch (reproducible from `seed`) ->
 tokenize in Ray Data tasks (`sft.encode_texts`). Ray Train splits the stream
 equally across workers, which iterate it with `iter_torch_batches`.
 
@@ -29,10 +30,10 @@ def example_shards(run: str) -> tuple[Any, list[str]]:
 
 
 def count_examples(run: str, dataset: str) -> int:
-    """Rows of the chosen data set ("all" counts every row), reading one column only."""
+    """Rows labelled with the chosen data set, reading one column only."""
     store = RunStore(run)
     col = store.read_table("examples", columns=["dataset"]).column("dataset").to_pylist()
-    return len(col) if dataset == "all" else sum(1 for d in col if d == dataset)
+    return sum(1 for d in col if d == dataset)
 
 
 @functools.lru_cache(maxsize=4)
@@ -49,8 +50,8 @@ def load_tokenizer(path: str) -> Any:
 class Tokenize:
     """Ray Data batch function: Example columns in, input_ids / labels / too_long out."""
 
-    def __init__(self, tokenizer_path: str, max_len: int, dataset: str):
-        self.tokenizer_path, self.max_len, self.dataset = tokenizer_path, max_len, dataset
+    def __init__(self, tokenizer_path: str, max_len: int):
+        self.tokenizer_path, self.max_len = tokenizer_path, max_len
 
     def __call__(self, batch: Any) -> Any:
         import pyarrow as pa
@@ -95,11 +96,10 @@ def build_dataset(run: str, tokenizer_path: str, dataset: str, max_len: int, see
     if not shards:
         raise NoExamples(f"no examples in {run} (RUN/examples/ has no committed shards; run `rollwright curate`)")
     ds = ray.data.read_parquet(shards, filesystem=fs).select_columns(COLUMNS)
-    if dataset != "all":
-        ds = ds.map_batches(keep_dataset(dataset), batch_format="pyarrow")
+    ds = ds.map_batches(keep_dataset(dataset), batch_format="pyarrow")
     if shuffle:
         ds = ds.random_shuffle(seed=RandomSeedConfig(seed=seed, reseed_after_execution=True))
-    return ds.map_batches(Tokenize(tokenizer_path, max_len, dataset), batch_format="pyarrow", batch_size=64)
+    return ds.map_batches(Tokenize(tokenizer_path, max_len), batch_format="pyarrow", batch_size=64)
 
 
 def collate(pad_id: int):

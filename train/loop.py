@@ -76,6 +76,17 @@ def _save(model: Any, tok: Any, opt: Any, sched: Any, pos: dict[str, int], histo
     return d
 
 
+def _report(metrics: dict[str, Any], ckpt_dir: str | None, step: int, name: str = "step") -> None:
+    """Every rank reports; rank 0 may attach a checkpoint, whose local copy goes once it is stored."""
+    import ray.train
+
+    if ckpt_dir is None:
+        ray.train.report(metrics)
+        return
+    ray.train.report(metrics, checkpoint=ray.train.Checkpoint.from_directory(ckpt_dir),
+                     checkpoint_dir_name=f"{name}-{step:06d}", delete_local_checkpoint_after_upload=True)
+
+
 def train_loop(config: dict[str, Any]) -> None:
     import ray.train
     import ray.train.torch
@@ -181,8 +192,7 @@ def train_loop(config: dict[str, Any]) -> None:
                         if rank == 0:
                             pos = {"step": step, "epoch": epoch, "step_in_epoch": in_epoch}
                             ckpt_dir = _save(model, tok, opt, sched, pos, history, cfg, final=False)
-                ckpt = ray.train.Checkpoint.from_directory(ckpt_dir) if ckpt_dir else None
-                ray.train.report({k: v for k, v in row.items() if k != "event"}, checkpoint=ckpt)
+                _report(row, ckpt_dir, step)
                 if crash_now and step == cfg.crash_at_step:
                     if cfg.crash_marker:
                         Path(cfg.crash_marker).write_text(str(step))
@@ -194,5 +204,4 @@ def train_loop(config: dict[str, Any]) -> None:
     pos = {"step": step, "epoch": cfg.epochs, "step_in_epoch": 0}
     with _full_params(model, cfg.strategy):
         ckpt_dir = _save(model, tok, opt, sched, pos, history, cfg, final=True) if rank == 0 else None
-    ckpt = ray.train.Checkpoint.from_directory(ckpt_dir) if ckpt_dir else None
-    ray.train.report({"step": step, "final": 1}, checkpoint=ckpt)
+    _report({"step": step, "final": 1}, ckpt_dir, step, name="final")
