@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -61,3 +62,4 @@ def ray_session():
              _temp_dir=tmp)
     yield
     ray.shutdown()
+    shutil.rmtree(tmp, ignore_errors=True)
