@@ -33,6 +33,7 @@ _TAG_JS = """function(attr, tag) {
   return {tag: el.tagName, type: t, editable: !!el.isContentEditable, disabled: !!el.disabled,
           readonly: !!el.readOnly, autocomplete: (el.getAttribute('autocomplete') || '').toLowerCase(),
           in_select: !!sel,
+          new_tab: !!(el.closest('a[href]') && /^(_blank|[^_].*)$/i.test(el.closest('a[href]').target || '')),
           options: el.tagName === 'SELECT' ? Array.from(el.options).map(o => [o.label, o.value]) : null};
 }"""
 _NOT_TEXT = {"button", "checkbox", "radio", "submit", "reset", "file", "image", "hidden", "color", "range"}

@@ -26,6 +26,8 @@ CLICK_COUNTER_JS = """(() => { try {
   const add = EventTarget.prototype.addEventListener;
   Object.defineProperty(window, '%s', {value: {n: 0}, enumerable: false});
   const counter = window['%s'];
+  const open = window.open;
+  window.open = function (...args) { counter.opened = (counter.opened || 0) + 1; return open.apply(this, args); };
   EventTarget.prototype.addEventListener = function (type, ...rest) {
     if (types.has(type) && this instanceof Element) counter.n++;
     return add.call(this, type, ...rest);

@@ -51,6 +51,7 @@ class Session:
         self._watch: dict[Any, PageWatch] = {}
         self._reader: dict[Any, PageReader] = {}
         self._pending_error: str | None = None
+        self._new_page = asyncio.Event()
         context.on("page", self._on_page)
 
     # ----- set-up -------------------------------------------------------------------------------
@@ -90,6 +91,7 @@ class Session:
         self._watch[page] = PageWatch(page)
         self._reader[page] = PageReader(page)
         self.pages.append(page)
+        self._new_page.set()
         self.active = page  # a tab the site opens (target=_blank, window.open) comes to the front
         page.on("close", self._on_close)
 
@@ -252,6 +254,7 @@ class Session:
                 raise ActionError(f"goto refused: {reason}")
             await self._navigate(page, action.url)
             return
+        expect_tab = False
         if isinstance(action, (A.GoBack, A.GoForward)):
             go = page.go_back if isinstance(action, A.GoBack) else page.go_forward
             resp = await go(wait_until="commit", timeout=self.step_timeout_s * 1000)
@@ -259,6 +262,7 @@ class Session:
                 raise ActionError("there is no previous page in this tab")
         elif isinstance(action, (A.Click, A.Hover, A.Type)):
             target = await execute.resolve(self._reader[page], action.id)
+            expect_tab = isinstance(action, A.Click) and bool(target.info.get("new_tab"))
             try:
                 if isinstance(action, A.Click):
                     await execute.click(target, page, self.action_timeout_s)
@@ -270,7 +274,16 @@ class Session:
                 await target.release()
         else:
             raise ActionError(f"unsupported action {action!s}")
-        await _after_action(page)
+        n_pages = len(self.pages)
+        opened = await _after_action(page)
+        cap = max(0.0, min(self.settle_timeout_s, deadline - time.monotonic()))
+        if (opened or expect_tab) and len(self.pages) == n_pages:
+            # the page opened a tab (window.open, a target=_blank link): wait for it to arrive, not a fixed time
+            self._new_page.clear()
+            try:
+                await asyncio.wait_for(self._new_page.wait(), cap)
+            except asyncio.TimeoutError:
+                pass
         await watch.settle(max(0.0, min(self.settle_timeout_s, deadline - time.monotonic())))
 
     # ----- close --------------------------------------------------------------------------------
@@ -286,13 +299,17 @@ class Session:
             pass
 
 
-_SETTLE_JS = "() => new Promise(r => { requestAnimationFrame(() => r(1)); setTimeout(() => r(0), 50); })"
+_SETTLE_JS = """() => new Promise(r => {
+  const opened = () => { const c = window.__rwClickListeners; const n = (c && c.opened) || 0; if (c) c.opened = 0; return n; };
+  requestAnimationFrame(() => r(opened())); setTimeout(() => r(opened()), 50);
+})"""
 
 
-async def _after_action(page: Any) -> None:
+async def _after_action(page: Any) -> int:
     """Let the handlers the action triggered run (one animation frame), so navigations and
-    requests they start are seen by the watch before it waits for quiet."""
+    requests they start are seen by the watch before it waits for quiet. Returns how many
+    window.open calls the page made since the last action."""
     try:
-        await asyncio.wait_for(page.evaluate(_SETTLE_JS), 1.0)
+        return int(await asyncio.wait_for(page.evaluate(_SETTLE_JS), 1.0) or 0)
     except Exception:
-        pass  # the page navigated away or is busy; the settle wait that follows covers it
+        return 0  # the page navigated away or is busy; the settle wait that follows covers it
