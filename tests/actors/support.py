@@ -135,13 +135,18 @@ def _kill_my_chromium() -> None:
             pass
 
 
-def chromium_pids() -> set[int]:
+def chromium_pids(under: str = "/tmp/rw-ray-") -> set[int]:
+    """Headless Chromium processes started below a Ray worker of a test session (temp dir `under`),
+    so other browsers on a shared machine do not count."""
     import psutil
 
     out = set()
     for p in psutil.process_iter(["name", "cmdline"]):
         try:
-            if "chrom" in (p.info["name"] or "").lower() and any("--headless" in c for c in p.info["cmdline"] or []):
+            if "chrom" not in (p.info["name"] or "").lower() or not any(
+                    "--headless" in c for c in p.info["cmdline"] or []):
+                continue
+            if any(under in " ".join(a.cmdline()) for a in p.parents()):
                 out.add(p.pid)
         except psutil.Error:
             pass
