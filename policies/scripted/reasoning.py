@@ -119,7 +119,7 @@ _T: dict[str, list[str]] = {
     ],
     "open_card": [
         "\"{name}\" fits the request{fit_text}. Opening it.",
-        "Looking through the {count} results, \"{name}\" is a good match{fit_text}. I'll open its page.",
+        "Looking through {results}, \"{name}\" is a good match{fit_text}. I'll open its page.",
         "The first suitable option is \"{name}\"{fit_text}. Clicking it to see the details.",
     ],
     "book": [
@@ -196,6 +196,7 @@ def explain(move: Move, rng: random.Random) -> str:
         d["want"] = want_text(d["filter"], d["value"])
     if move.why in ("next_page", "open_card"):
         misses = d.get("misses") or []
+        d["results"] = "the only result" if d.get("count") == 1 else f"the {d.get('count')} results"
         d["miss_text"] = ", ".join(m.replace("_", " ") for m in misses) or "the constraints"
         f = d.get("facts") or {}
         bits = []

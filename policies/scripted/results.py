@@ -175,7 +175,7 @@ def card_misses(card: Card, goal: Goal) -> list[str]:
             miss.append(name)
         elif name == "bedrooms" and f.get("bedrooms") is not None and f["bedrooms"] != int(float(value)):
             miss.append(name)
-        elif name in ("rental_type", "property_type") and _cfold(str(value)) not in f["first_line"]:
+        elif name == "property_type" and _cfold(str(value)) not in f["first_line"]:
             miss.append(name)
         elif name in ("airline", "operator") and _cfold(str(value)) not in low:
             miss.append(name)
