@@ -1,9 +1,7 @@
-"""Shared fixtures for train tests: one tiny Mistral, one Ray session, small Example runs."""
+"""Shared fixtures for train tests: one tiny Mistral and small Example runs (Ray: tests/conftest.py)."""
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from pathlib import Path
 
 import pytest
@@ -48,18 +46,3 @@ def tokenizer(tiny_model):
     return AutoTokenizer.from_pretrained(str(tiny_model))
 
 
-@pytest.fixture(scope="session")
-def ray_session():
-    import os
-
-    import ray
-    import ray.data
-
-    os.environ.setdefault("RAY_TRAIN_HEALTH_CHECK_INTERVAL_S", "0.5")  # notice a finished or dead worker sooner
-    ray.data.DataContext.get_current().enable_progress_bars = False
-    tmp = tempfile.mkdtemp(prefix="rw-ray-train-", dir="/tmp")
-    ray.init(num_cpus=4, object_store_memory=200 * 1024 * 1024, include_dashboard=False, log_to_driver=False,
-             _temp_dir=tmp)
-    yield
-    ray.shutdown()
-    shutil.rmtree(tmp, ignore_errors=True)
