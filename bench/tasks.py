@@ -10,13 +10,11 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt
-import pathlib
-import re
 import sys
 import time
 from collections import Counter
+from bench._results import write_section
 
-RESULTS = pathlib.Path(__file__).with_name("RESULTS.md")
 BUDGET_S = 60.0
 
 
@@ -78,18 +76,6 @@ def run(n: int, today: dt.date) -> str:
     return "\n".join(lines)
 
 
-def write_section(body: str, command: str) -> None:
-    """Replace (or add) the `## tasks` section of RESULTS.md, leaving the others alone."""
-    text = RESULTS.read_text() if RESULTS.exists() else "# Benchmark results\n"
-    section = f"## tasks\n\nCommand: `{command}` (2-core shared CPU, no GPU)\n\n{body}\n"
-    pattern = re.compile(r"^## tasks\n.*?(?=^## |\Z)", re.S | re.M)
-    if pattern.search(text):
-        text = pattern.sub(section + "\n", text, count=1).rstrip() + "\n"
-    else:
-        text = text.rstrip() + "\n\n" + section
-    RESULTS.write_text(text)
-
-
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10000)
@@ -99,7 +85,7 @@ def main(argv: list[str]) -> int:
     body = run(a.n, dt.date.fromisoformat(a.today))
     print(body)
     if not a.no_write:
-        write_section(body, "python -m bench.tasks" + (" " + " ".join(argv) if argv else ""))
+        write_section('tasks', body, "python -m bench.tasks" + (" " + " ".join(argv) if argv else ""))
     return 0
 
 

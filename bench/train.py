@@ -17,14 +17,13 @@ from __future__ import annotations
 import argparse
 import pathlib
 import random
-import re
 import shutil
 import statistics
 import sys
 import tempfile
 import time
+from bench._results import write_section
 
-RESULTS = pathlib.Path(__file__).with_name("RESULTS.md")
 NOTE = ('- reading: the job keeps up with the plain loop because Ray Data tokenizes in its own processes while the work'
         'er trains (the plain loop tokenizes inline); 1 -> 2 workers is bounded by 2 cores shared with ~40 other runnab'
         'le processes, and start-up (worker processes importing torch/transformers/peft) dominates wall time at this si'
@@ -163,18 +162,6 @@ def run(n_examples: int, hidden: int, layers: int) -> str:
     return "\n".join(lines)
 
 
-def write_section(body: str, command: str) -> None:
-    """Replace (or add) the `## train` section of RESULTS.md, leaving the others alone."""
-    text = RESULTS.read_text() if RESULTS.exists() else "# Benchmark results\n"
-    section = f"## train\n\nCommand: `{command}` (2-core shared CPU, no GPU)\n\n{body}\n"
-    pattern = re.compile(r"^## train\n.*?(?=^## |\Z)", re.S | re.M)
-    if pattern.search(text):
-        text = pattern.sub(section + "\n", text, count=1).rstrip() + "\n"
-    else:
-        text = text.rstrip() + "\n\n" + section
-    RESULTS.write_text(text)
-
-
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench.train")
     ap.add_argument("--examples", type=int, default=128)
@@ -185,7 +172,7 @@ def main(argv: list[str]) -> int:
     body = run(args.examples, args.hidden, args.layers)
     print(body)
     if not args.no_write:
-        write_section(body, "python -m bench.train" + (" " + " ".join(argv) if argv else ""))
+        write_section('train', body, "python -m bench.train" + (" " + " ".join(argv) if argv else ""))
     return 0
 
 
