@@ -8,6 +8,7 @@ os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
 
 
+import datetime
 import shutil
 import tempfile
 
@@ -33,3 +34,23 @@ def ray_session():
     yield ray
     ray.shutdown()
     shutil.rmtree(tmp, ignore_errors=True)
+
+
+OFFLINE_TODAY = datetime.date(2027, 1, 10)  # the offline web's "today" in every test
+
+
+@pytest.fixture(scope="session")
+def sites_server():
+    """One offline web (today 2027-01-10, inventory seed 0) for every suite that browses it."""
+    from sites.server import SitesServer
+
+    with SitesServer(port=0, oracle_port=0, today=OFFLINE_TODAY, seed=0) as srv:
+        yield srv
+
+
+@pytest.fixture(scope="session")
+async def sites_browser(sites_server):
+    """One Chromium mapped to the offline web's hosts, shared by the sites, judge and teacher tests."""
+    webenv = pytest.importorskip("webenv.browser")
+    async with webenv.Browser.launch(host_map=sites_server.host_map()) as b:
+        yield b

@@ -24,10 +24,8 @@ TODAY, IN, OUT = date(2027, 1, 10), date(2027, 2, 8), date(2027, 2, 11)
 
 
 @pytest.fixture(scope="module")
-def offline_web():
-    server_mod = pytest.importorskip("sites.server")
-    with server_mod.SitesServer(port=0, oracle_port=0, today=TODAY, seed=0) as srv:
-        yield srv
+def offline_web(sites_server):
+    return sites_server  # the run's one offline web (tests/conftest.py), today = TODAY
 
 
 def _date(spec, name, d):
@@ -125,22 +123,20 @@ async def _walk(srv, browser, site: str) -> list[tuple[Step, list[Constraint]]]:
     return pages
 
 
-async def test_rule_judge_agrees_with_the_oracle_on_real_pages(offline_web):
-    webenv = pytest.importorskip("webenv.browser")
+async def test_rule_judge_agrees_with_the_oracle_on_real_pages(offline_web, sites_browser):
     rule, oracle = RuleJudge(), OracleJudge()
     mine, truth, kinds_seen = [], [], set()
-    async with webenv.Browser.launch(host_map=offline_web.host_map()) as browser:
-        for site in ("staylane", "trivista", "harborline", "skyscout", "coachrider"):
-            pages = await _walk(offline_web, browser, site)
-            assert len(pages) >= 3, f"{site}: the walk reached only {len(pages)} pages"
-            history: list[Step] = []
-            for step, cons in pages:
-                task = Task(task_id=site, site=site, start_url=step.url, intent="walk", constraints=cons)
-                tid = f"{site}:{step.t}"
-                mine.append((await rule.judge(task, step, history)).model_copy(update={"traj_id": tid}))
-                truth.append((await oracle.judge(task, step, [])).model_copy(update={"traj_id": tid}))
-                kinds_seen |= {c.kind for c in cons}
-                history.append(step)
+    for site in ("staylane", "trivista", "harborline", "skyscout", "coachrider"):
+        pages = await _walk(offline_web, sites_browser, site)
+        assert len(pages) >= 3, f"{site}: the walk reached only {len(pages)} pages"
+        history: list[Step] = []
+        for step, cons in pages:
+            task = Task(task_id=site, site=site, start_url=step.url, intent="walk", constraints=cons)
+            tid = f"{site}:{step.t}"
+            mine.append((await rule.judge(task, step, history)).model_copy(update={"traj_id": tid}))
+            truth.append((await oracle.judge(task, step, [])).model_copy(update={"traj_id": tid}))
+            kinds_seen |= {c.kind for c in cons}
+            history.append(step)
     acc = judge_accuracy(mine, truth)
     assert {"location", "date", "count", "amenity", "selection", "origin", "destination"} <= kinds_seen
     low = {k: round(r["accuracy"], 3) for k, r in acc.items() if k != "mistakes" and r["accuracy"] < 0.95}

@@ -1,27 +1,20 @@
-"""One offline-web server (and, for browser tests, one Chromium) per test session."""
+"""The offline web and its Chromium come from tests/conftest.py: one of each per test run."""
 
 from __future__ import annotations
 
-from datetime import date
-
 import pytest
 
-from sites.server import SitesServer
-
-TODAY = date(2027, 1, 10)
+from tests.conftest import OFFLINE_TODAY as TODAY  # tests import TODAY from here
 
 
 @pytest.fixture(scope="session")
-def server():
-    with SitesServer(port=0, oracle_port=0, today=TODAY, seed=0) as srv:
-        yield srv
+def server(sites_server):
+    return sites_server  # one offline web per test run (tests/conftest.py)
 
 
 @pytest.fixture(scope="session")
-async def browser(server):
-    webenv = pytest.importorskip("webenv.browser")
-    async with webenv.Browser.launch(host_map=server.host_map()) as b:
-        yield b
+def browser(sites_browser):
+    return sites_browser
 
 
 @pytest.fixture(autouse=True)
