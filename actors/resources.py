@@ -27,8 +27,8 @@ class Resources:
     sites: Any = None
     sites_info: dict[str, Any] = field(default_factory=dict)
     servers: list[Any] = field(default_factory=list)
-    layout: Any = None  # several nodes: the per-node groups of sites and pools (actors.placement.Layout)
     gate: Any = None  # the HostGate actor when politeness is on
+    layout: Any = None  # several nodes: the per-node groups of sites and pools (actors.placement.Layout)
 
     def politeness_summary(self) -> dict[str, Any]:
         """The gate's per-host figures ({} without politeness); read before shutdown takes the gate."""
@@ -284,7 +284,9 @@ def _judge_llm(cfg: CollectConfig, teacher_urls: list[str], teacher_model: str |
         return None
     from actors.judge_servers import resolve_judge_llm
 
-    return resolve_judge_llm(cfg.judge_llm, teacher_urls, teacher_model, host=cfg.llm_host, model=cfg.model)
+    own = (cfg.judge_llm or "").startswith(("vllm:", "hf:"))  # servers to start: bind where llm_host says
+    return resolve_judge_llm(cfg.judge_llm, teacher_urls, teacher_model,
+                             host=llm_host(cfg.llm_host) if own else "127.0.0.1", model=cfg.model)
 
 
 def _judge_cfg(name: str, cfg: CollectConfig, judge_llm: Any = None) -> dict[str, Any]:

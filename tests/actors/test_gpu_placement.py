@@ -81,3 +81,26 @@ def test_collect_gives_the_judges_the_teachers_servers_or_one_clear_error():
     assert _judge_cfg("rule", shared, jl) == {}
     with pytest.raises(PipelineError, match="needs --judge-llm: teacher"):
         _judge_cfg("llm", CollectConfig(tasks="x", out="r", judges=["llm"]), None)
+
+
+def test_judge_servers_a_collect_starts_bind_where_llm_host_resolves(monkeypatch):
+    """`llm_host: auto` is a setting, not an address: the judges' own servers get what it resolves to."""
+    import actors.llm_server
+    import actors.placement
+    from actors.resources import _judge_llm
+    from rollwright.config import CollectConfig
+
+    asked: list[str] = []
+
+    def fake_start(spec_text, host="127.0.0.1"):  # test double: starting vLLM needs a GPU
+        asked.append(host)
+        return ["http://x:1/v1"], [], "judge-model"
+
+    monkeypatch.setattr(actors.llm_server, "start_servers", fake_start)
+    cfg = CollectConfig(tasks="x", out="r", judges=["llm"], judge_llm="vllm:/models/j", llm_host="auto")
+    for nodes, want in ((False, "127.0.0.1"), (True, "node")):
+        monkeypatch.setattr(actors.placement, "multi_node", lambda n=nodes: n)
+        assert _judge_llm(cfg, [], None).urls == ["http://x:1/v1"]
+        assert asked[-1] == want
+    url = CollectConfig(tasks="x", out="r", judges=["llm"], judge_llm="http://j:9/v1;model=m", llm_host="auto")
+    assert _judge_llm(url, [], None).urls == ["http://j:9/v1"] and len(asked) == 2  # a URL starts nothing
