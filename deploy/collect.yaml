@@ -1,6 +1,6 @@
 # One collect config for every place it runs; only flags change (docs/guides/deploy.md):
 #   laptop:  rollwright collect --config deploy/collect.yaml --policy scripted --limit 20 --concurrency 4 --out runs/try
-#   ray up:  rollwright submit --address http://HEAD:8265 -- rollwright collect --config deploy/collect.yaml --sites http://HEAD:8700
+#   ray up:  rollwright submit --address http://HEAD:8265 -- rollwright collect --config deploy/collect.yaml
 #   KubeRay: the same command is the entrypoint of deploy/kuberay/rayjob-collect.yaml
 # Sized for the paper's scale (150k trajectories) on 4 nodes of 8 GPUs: `rollwright plan` says what it takes.
 collect:

@@ -1,9 +1,9 @@
 # Ray's cluster launcher (`ray up`) on AWS: the same three kinds of node as the KubeRay manifests.
 #   ray up deploy/ray-cluster.aws.yaml
 #   ray dashboard deploy/ray-cluster.aws.yaml &          # forwards the head's 8265 to this machine
-#   rollwright submit --address http://127.0.0.1:8265 -- \
-#       rollwright collect --config deploy/collect.yaml --sites http://HEAD_IP:8700
-# HEAD_IP: `ray get-head-ip deploy/ray-cluster.aws.yaml` (the private address, which the workers reach).
+#   rollwright submit --address http://127.0.0.1:8265 -- rollwright collect --config deploy/collect.yaml
+# The collect starts the offline web on every browser node itself (one sites host per node, beside its
+# pools), so page traffic never crosses machines.
 # Every node runs the project's image (Dockerfile, Dockerfile.gpu) pushed where the nodes can pull it.
 cluster_name: rollwright
 max_workers: 68
@@ -28,7 +28,7 @@ docker:
 
 available_node_types:
   head:
-    # the driver, the sink and the offline web; no CPUs for Ray, so no browser pool lands here
+    # the driver and the sink; no CPUs for Ray, so no browser pool lands here
     resources: {CPU: 0}
     node_config:
       InstanceType: m6i.2xlarge
@@ -57,7 +57,6 @@ head_node_type: head
 head_start_ray_commands:
   - ray stop
   - ray start --head --port=6379 --num-cpus=0 --dashboard-host=0.0.0.0 --autoscaling-config=~/ray_bootstrap_config.yaml --disable-usage-stats
-  - nohup rollwright sites serve --host 0.0.0.0 --port 8700 > ~/sites.log 2>&1 &
 
 worker_start_ray_commands:
   - ray stop

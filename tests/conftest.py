@@ -66,3 +66,25 @@ async def sites_browser(sites_server):
     slow = Timeouts(action_s=10.0, settle_s=10.0, observe_s=20.0, step_s=40.0)
     async with Browser.launch(host_map=sites_server.host_map(), timeouts=slow) as b:
         yield b
+
+
+@pytest.fixture(scope="session")
+def s3_server():
+    """One S3-compatible server (moto, its own process on 127.0.0.1; tests/storage/s3_server.py) with the
+    standard AWS variables pointing at it for as long as the session runs: the storage tests' run folders
+    and the train job's read of a run in a bucket."""
+    from tests.storage.s3_server import S3Server
+
+    srv = S3Server().start()
+    saved = {k: os.environ.get(k) for k in srv.env()}
+    os.environ.update(srv.env())
+    try:
+        srv.make_bucket()
+        yield srv
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+        srv.stop()

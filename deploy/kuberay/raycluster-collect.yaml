@@ -1,12 +1,12 @@
 # A long-lived RayCluster for collections (KubeRay operator, ray.io/v1). Submit work to it with
 #   kubectl port-forward svc/rollwright-collect-head-svc 8265:8265 &
-#   rollwright submit --address http://127.0.0.1:8265 -- \
-#       rollwright collect --config deploy/collect.yaml --sites http://rollwright-collect-head-svc:8700
+#   rollwright submit --address http://127.0.0.1:8265 -- rollwright collect --config deploy/collect.yaml
 # or use rayjob-collect.yaml, which brings up this same cluster for one collect and deletes it after.
 #
-# head      the driver, the sink, the sites (a sidecar serving the offline web to every pod); no CPUs
-#           for Ray, so no browser pool lands on it
-# browsers  CPU pods for the browser pools, 1 to 64, scaled by Ray's autoscaler on the pools' CPU demand
+# head      the driver and the sink; no CPUs for Ray, so no browser pool lands on it
+# browsers  CPU pods for the browser pools, 1 to 64, scaled by Ray's autoscaler on the pools' CPU demand;
+#           the collect starts the offline web on each of them (one sites host per pod, beside its pools),
+#           so page traffic never leaves a pod
 # gpus      8-GPU pods for vLLM servers: each server is a placement group of one bundle of
 #           tensor-parallel-size GPUs (tp=8: one server per pod), scaled from 0 on that demand
 apiVersion: ray.io/v1
@@ -40,21 +40,8 @@ spec:
               - {containerPort: 6379, name: gcs-server}
               - {containerPort: 8265, name: dashboard}
               - {containerPort: 10001, name: client}
-              - {containerPort: 8700, name: sites}     # served by the sites container of this pod
             env:
               - {name: HF_HUB_DISABLE_UPDATE_CHECK, value: "1"}
-              - name: POD_IP                    # where the pods reach this pod's sites: --sites http://${POD_IP}:8700
-                valueFrom:
-                  fieldRef: {fieldPath: status.podIP}
-          - name: sites
-            image: rollwright:0.1.0
-            command: ["rollwright", "sites", "serve", "--host", "0.0.0.0", "--port", "8700"]
-            resources:
-              limits: {cpu: "4", memory: 8Gi}
-              requests: {cpu: "2", memory: 4Gi}
-            readinessProbe:
-              tcpSocket: {port: 8700}
-              periodSeconds: 5
   workerGroupSpecs:
     - groupName: browsers
       replicas: 2

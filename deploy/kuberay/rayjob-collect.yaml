@@ -2,8 +2,8 @@
 # tests/deploy checks it), runs the entrypoint on its head, and deletes the cluster when it ends.
 #   kubectl apply -f deploy/kuberay/rayjob-collect.yaml
 #   kubectl logs -f job/rollwright-collect        # the submitter's pod follows the driver's log
-# The entrypoint is the laptop's command; only --sites names the head pod's sites sidecar (the job's
-# cluster gets a generated name, so the address is the head pod's IP, which the shell fills in).
+# The entrypoint is the laptop's command, unchanged: the collect starts the offline web on every browser
+# pod itself (one sites host per pod, beside its pools), so no pod serves pages to another.
 # A stopped job is resumed by applying it again with --resume added (docs/concepts/exactly-once.md).
 apiVersion: ray.io/v1
 kind: RayJob
@@ -14,7 +14,6 @@ metadata:
 spec:
   entrypoint: >-
     rollwright collect --config /opt/rollwright/deploy/collect.yaml
-    --sites http://${POD_IP}:8700
   submissionMode: K8sJobMode
   shutdownAfterJobFinishes: true
   ttlSecondsAfterFinished: 600
@@ -45,21 +44,8 @@ spec:
                 - {containerPort: 6379, name: gcs-server}
                 - {containerPort: 8265, name: dashboard}
                 - {containerPort: 10001, name: client}
-                - {containerPort: 8700, name: sites}     # served by the sites container of this pod
               env:
                 - {name: HF_HUB_DISABLE_UPDATE_CHECK, value: "1"}
-                - name: POD_IP                    # where the pods reach this pod's sites: --sites http://${POD_IP}:8700
-                  valueFrom:
-                    fieldRef: {fieldPath: status.podIP}
-            - name: sites
-              image: rollwright:0.1.0
-              command: ["rollwright", "sites", "serve", "--host", "0.0.0.0", "--port", "8700"]
-              resources:
-                limits: {cpu: "4", memory: 8Gi}
-                requests: {cpu: "2", memory: 4Gi}
-              readinessProbe:
-                tcpSocket: {port: 8700}
-                periodSeconds: 5
     workerGroupSpecs:
       - groupName: browsers
         replicas: 2

@@ -55,4 +55,7 @@ def test_node_types_are_those_of_the_kuberay_cluster():
     assert sum(t.get("max_workers", 0) for t in types.values()) <= cfg["max_workers"]
     assert types["gpus"]["docker"]["worker_image"].endswith("-gpu") and not cfg["docker"]["image"].endswith("-gpu")
     head = " ".join(cfg["head_start_ray_commands"])
-    assert "--num-cpus=0" in head and re.search(r"rollwright sites serve --host 0\.0\.0\.0 --port 8700", head)
+    assert "--num-cpus=0" in head
+    # no node serves the offline web to others: the collect starts a sites host beside each node's pools
+    starts = " ".join(head.split() + [c for k in ("worker_start_ray_commands", "setup_commands") for c in cfg.get(k, [])])
+    assert "sites serve" not in starts and not re.search(r"\b8700\b", starts)

@@ -131,12 +131,16 @@ def test_the_collect_entrypoint_is_the_laptop_command_with_the_repositorys_confi
     assert set(given) <= command_options("collect")
     config = given["--config"]
     assert config.startswith(IMAGE_ROOT + "/")
-    cfg = load_config(ROOT / config.removeprefix(IMAGE_ROOT + "/"), {"sites": given["--sites"]})
+    cfg = load_config(ROOT / config.removeprefix(IMAGE_ROOT + "/"), {})
     assert cfg.policy == "llm" and cfg.llm_host == "node" and "://" in cfg.out  # object storage every pod reaches
-    assert given["--sites"] == "http://${POD_IP}:8700"  # the head pod's sites container
-    head = load("rayjob-collect.yaml")["spec"]["rayClusterSpec"]["headGroupSpec"]["template"]["spec"]["containers"]
-    sites = next(c for c in head if c["name"] == "sites")
-    assert sites["command"][-2:] == ["--port", "8700"] and "POD_IP" in {e["name"] for e in head[0]["env"]}
+    # no --sites: the collect starts a sites host on each browser pod, beside its pools (actors.placement),
+    # so no pod serves pages to another and no pod runs a sites container
+    assert "--sites" not in given and cfg.sites is None
+    for name in ("rayjob-collect.yaml", "raycluster-collect.yaml"):
+        spec = load(name)["spec"]
+        spec = spec.get("rayClusterSpec", spec)
+        assert not [c for c in containers(spec) if "sites" in c["name"] or "sites" in " ".join(c.get("command", []))]
+        assert not [p for c in containers(spec) for p in c.get("ports", []) if p["containerPort"] == 8700]
 
 
 def test_the_training_entrypoint_is_rollwright_train_with_flags_it_has():

@@ -28,7 +28,7 @@ def make_examples(n: int, dataset: str = "partial", tree_lines: int = 6, seed: i
     return out
 
 
-def write_run(root: Path, examples: list[Example]) -> str:
+def write_run(root: Path | str, examples: list[Example]) -> str:
     store = RunStore(str(root))
     store.commit("examples", examples)
     return str(root)

@@ -112,16 +112,20 @@ def _one_worker_step(cfg, examples):
     return row, {k.removeprefix("base_model.model."): v for k, v in trainable_state(model).items()}
 
 
-def test_two_workers_take_the_step_one_worker_takes(tmp_path, tiny_model):
+def test_two_workers_take_the_step_one_worker_takes(tmp_path, tiny_model, s3_server):
     """16 examples = one global batch: the 2-worker job (through the CLI, `rollwright train ... --workers 2`,
-    end to end) gets the loss one worker computes before the step and the adapter it has after it."""
+    end to end) gets the loss one worker computes before the step and the adapter it has after it.
+
+    The run is in a bucket (`s3://`, the tests' S3 server): the workers stream it through Ray Data and the
+    job writes its figures back there, as a cluster's training job does. One job shows both: each costs
+    seconds of worker start-up on two cores."""
     from safetensors.torch import load_file
     from typer.testing import CliRunner
 
     from rollwright.cli import app
 
     examples = make_examples(16)
-    run = write_run(tmp_path / "run", examples)
+    run = write_run(s3_server.uri(), examples)
     cfg = TrainConfig(run=run, base_model=str(tiny_model), out=str(tmp_path / "a1"), lr=1e-2, lora_dropout=0.0)
     one, w1 = _one_worker_step(cfg, examples)
     cli = CliRunner().invoke(app, ["train", run, "--base-model", str(tiny_model), "--out", str(tmp_path / "a2"),
@@ -140,6 +144,7 @@ def test_two_workers_take_the_step_one_worker_takes(tmp_path, tiny_model):
     for k in w1:
         assert (w1[k] - w2[k]).abs().max().item() < 1e-5, k  # gradients averaged over workers, not summed
     assert any(k.endswith("lora_B.weight") and w1[k].abs().max() > 0 for k in w1)  # the step did move B
+    assert RunStore(run).summary()["train"]["steps"] == 1  # written back to the bucket
 
 
 def test_resume_continues_after_the_last_checkpoint(overfit):
