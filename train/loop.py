@@ -93,6 +93,42 @@ def _report(metrics: dict[str, Any], ckpt_dir: str | None, step: int, name: str 
                      checkpoint_dir_name=f"{name}-{step:06d}", delete_local_checkpoint_after_upload=True)
 
 
+class Ahead:
+    """An iterator whose first item is fetched in a thread from the moment it is made.
+
+    Why: the first batch of a run waits for the dataset's start-up (read, shuffle and tokenize tasks,
+    each loading a tokenizer) and the model for its weights; fetched ahead, the two overlap instead of
+    adding up (seconds on a small run, minutes where a large model loads from disk)."""
+
+    def __init__(self, it: Any) -> None:
+        import threading
+
+        self._it, self._first, self._error = iter(it), None, None
+        self._thread: Any = threading.Thread(target=self._pull, daemon=True)
+        self._thread.start()
+
+    def _pull(self) -> None:
+        try:
+            self._first = (next(self._it, None),)
+        except BaseException as e:  # raised where the loop asks for the item, not in the thread
+            self._error = e
+
+    def __iter__(self) -> Ahead:
+        return self
+
+    def __next__(self) -> Any:
+        if self._thread is None:
+            return next(self._it)
+        self._thread.join()
+        self._thread = None
+        if self._error is not None:
+            raise self._error
+        assert self._first is not None
+        if self._first[0] is None:
+            raise StopIteration
+        return self._first[0]
+
+
 def train_loop(config: dict[str, Any]) -> None:
     import ray.train
     import ray.train.torch
@@ -110,6 +146,13 @@ def train_loop(config: dict[str, Any]) -> None:
     torch.set_num_threads(cfg.cpus_per_worker)
     device = ray.train.torch.get_device()
     tok = load_tokenizer(cfg.base_model)
+    shard = ray.train.get_dataset_shard("train")
+
+    def epoch_batches() -> Any:
+        return shard.iter_torch_batches(batch_size=cfg.micro_batch, collate_fn=collate(tok.pad_token_id),
+                                        prefetch_batches=2, device="cpu")
+
+    ahead: Ahead | None = Ahead(epoch_batches())  # the data's start-up runs while the model loads
     model = build_model(cfg)
     state = _load_checkpoint(model)
     kwargs = {"use_orig_params": True} if cfg.strategy == "fsdp" else None
@@ -128,8 +171,7 @@ def train_loop(config: dict[str, Any]) -> None:
         sched.load_state_dict(state["sched"])
         step, epoch0, skip_steps, history = state["step"], state["epoch"], state["step_in_epoch"], state["history"]
     history.append({"event": "start", "step": step, "world": world})
-    shard = ray.train.get_dataset_shard("train")
-    accum, pad_id = cfg.accum_steps, tok.pad_token_id
+    accum = cfg.accum_steps
     crash_now = (cfg.crash_at_step is not None and rank == 0
                  and not (cfg.crash_marker and os.path.exists(cfg.crash_marker)))
 
@@ -141,9 +183,7 @@ def train_loop(config: dict[str, Any]) -> None:
         skip_micro = skip_steps * accum if epoch == epoch0 else 0
         in_epoch = skip_steps if epoch == epoch0 else 0
         group: list[dict[str, torch.Tensor]] = []
-        batches = shard.iter_torch_batches(batch_size=cfg.micro_batch, collate_fn=collate(pad_id),
-                                           prefetch_batches=2, device="cpu")
-        it = iter(batches)
+        it, ahead = (ahead or iter(epoch_batches())), None
         while not done:
             mb = next(it, None)
             if mb is not None and skip_micro:
