@@ -11,39 +11,20 @@ Agent mistakes raise ActionError with a message meant for the agent.
 from __future__ import annotations
 
 import asyncio
+import json
 import re
 from datetime import datetime
 from typing import Any
 
 from playwright.async_api import Error as PlaywrightError
 
+from webenv import actions as A
 from webenv.errors import ActionError, first_line
 from webenv.frames import PageReader
 
-# what kind of element the handle is, for typing
-_INFO_JS = """(el) => {
-  const t = (el.getAttribute('type') || '').toLowerCase();
-  return {tag: el.tagName, type: t, editable: !!el.isContentEditable, disabled: !!el.disabled,
-          readonly: !!el.readOnly, autocomplete: (el.getAttribute('autocomplete') || '').toLowerCase(),
-          options: el.tagName === 'SELECT' ? Array.from(el.options).map(o => [o.label, o.value]) : null};
-}"""
-# The element for an id, in one round trip (a label stands for its control, text for its element). An
-# option of a <select> is chosen here, as the browser does when a person picks it from the list (clicking
-# the <option> element itself does nothing): the answer is then the string "selected".
-_TARGET_JS = """([n, pick]) => {
-  let el = window.__rw ? window.__rw.el(n) : null;
-  if (el && el.nodeType !== 1) el = el.parentElement;
-  if (el && el.tagName === 'LABEL' && el.control) el = el.control;
-  const sel = el && el.tagName === 'OPTION' ? el.closest('select') : null;
-  if (pick && sel) {
-    if (sel.disabled || el.disabled) return 'disabled';
-    if (sel.multiple) el.selected = !el.selected; else sel.value = el.value;
-    sel.dispatchEvent(new Event('input', {bubbles: true}));
-    sel.dispatchEvent(new Event('change', {bubbles: true}));
-    return 'selected';
-  }
-  return el;
-}"""
+# the element for an id, and what kind of element it is (the page script's target and describe: see there)
+_TARGET_JS = "([n, pick]) => window.__rw ? window.__rw.target(n, pick) : null"
+_INFO_JS = "(el) => window.__rw.describe(el)"
 _NOT_TEXT = {"button", "checkbox", "radio", "submit", "reset", "file", "image", "hidden", "color", "range"}
 _DATE_TYPES = {"date": "%Y-%m-%d", "datetime-local": "%Y-%m-%dT%H:%M", "month": "%Y-%m", "week": None, "time": "%H:%M"}
 _DATE_IN = ("%Y-%m-%d", "%m/%d/%Y", "%d.%m.%Y", "%B %d, %Y", "%b %d, %Y", "%d %B %Y", "%d %b %Y", "%Y/%m/%d",
@@ -74,13 +55,73 @@ class Target:
             _background(self.handle.dispose())
 
 
-async def resolve(reader: PageReader, ident: str, *, pick: bool = False, info: bool = False) -> Target:
-    """Map an observation id to a live element of the page, or raise ActionError. `pick`: an option of a
-    select is chosen on the spot (a click on it); `info`: also read what kind of element it is (typing)."""
+async def act(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type, timeout_s: float) -> None:
+    """Click, hover or type into the element an id names. In the top frame one call into the page resolves
+    the id and aims (and, to type, tells what the element is and focuses it), and the mouse or the keyboard
+    does the rest; an element that fails the aim, one in a frame, and a list or a date field go through an
+    element handle (`resolve`) and Playwright's own actions."""
+    key, n = _parse(action.id)
+    if not key and await _in_top(reader, page, action, n):
+        return
+    target = await resolve(reader, action.id, pick=isinstance(action, A.Click), info=isinstance(action, A.Type))
+    try:
+        if isinstance(action, A.Click):
+            await click(target, page, timeout_s)
+        elif isinstance(action, A.Hover):
+            await hover(target, page, timeout_s)
+        else:
+            await type_text(target, page, action.text, action.enter, timeout_s)
+    finally:
+        await target.release()
+
+
+async def _in_top(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type, n: int) -> bool:
+    """The action on an element of the top frame without an element handle; False when it needs one."""
+    typing = isinstance(action, A.Type)
+    opts = {"pick": isinstance(action, A.Click), "info": typing, "aim": True, "focus": typing,
+            "notText": sorted(_NOT_TEXT), "dates": sorted(_DATE_TYPES)}
+    try:
+        got = await reader.main_eval(f"window.__rw ? window.__rw.point({n}, {json.dumps(opts)}) : null")
+    except PlaywrightError:
+        raise ActionError(f"element [{action.id}] could not be reached (its frame is navigating or gone)") from None
+    if got == "selected":
+        return True
+    if got == "disabled":
+        raise ActionError("the option or its list is disabled")
+    if got == "gone":
+        raise _no_element(action.id)
+    if not isinstance(got, dict):  # a document without the page script: the handle's way says what is wrong
+        return False
+    if not typing:
+        if "x" not in got:
+            return False
+        x, y = float(got["x"]), float(got["y"])
+        await (page.mouse.click(x, y) if isinstance(action, A.Click) else page.mouse.move(x, y))
+        return True
+    info = got["info"]
+    _check_typable(info)
+    if not _textual(info) or "x" not in got:  # a list, a date, or a field the aim could not focus
+        return False
+    await _keys(page, action.text, action.enter)
+    return True
+
+
+def _parse(ident: str) -> tuple[str, int]:
     m = _ID_RE.match(ident)
     if not m:
         raise ActionError(f"[{ident}] is not an element id of this page")
-    key, n = m.group(1) or "", int(m.group(2))
+    return m.group(1) or "", int(m.group(2))
+
+
+def _no_element(ident: str) -> ActionError:
+    return ActionError(f"no element [{ident}] on this page (ids change when the page changes; "
+                       f"use an id from the latest observation)")
+
+
+async def resolve(reader: PageReader, ident: str, *, pick: bool = False, info: bool = False) -> Target:
+    """Map an observation id to a live element of the page, or raise ActionError. `pick`: an option of a
+    select is chosen on the spot (a click on it); `info`: also read what kind of element it is (typing)."""
+    key, n = _parse(ident)
     frame = reader.frame_of(key)
     if frame is None:
         raise ActionError(f"element [{ident}] is not on the page any more (its frame is gone)")
@@ -94,8 +135,7 @@ async def resolve(reader: PageReader, ident: str, *, pick: bool = False, info: b
                 return Target(None, {"tag": "OPTION"}, frame)
             if done == "disabled":
                 raise ActionError("the option or its list is disabled")
-            raise ActionError(f"no element [{ident}] on this page (ids change when the page changes; "
-                              f"use an id from the latest observation)")
+            raise _no_element(ident)
         kind = await el.evaluate(_INFO_JS) if info else {}
     except PlaywrightError:
         raise ActionError(f"element [{ident}] could not be reached (its frame is navigating or gone)") from None
@@ -155,28 +195,50 @@ async def _pointer(target: Target, timeout_s: float, checked: Any, at_centre: An
     await at_centre(box[0], box[1])
 
 
-async def type_text(target: Target, page: Any, text: str, enter: bool, timeout_s: float) -> None:
-    info = target.info
-    kind, tag = info["type"], info["tag"]
-    if kind == "password" or info["autocomplete"] in ("current-password", "new-password"):
+def _check_typable(info: dict) -> None:
+    if info["type"] == "password" or info["autocomplete"] in ("current-password", "new-password"):
         raise ActionError("typing into password fields is refused (episodes never use credentials)")
     if info["disabled"] or info["readonly"]:
         raise ActionError("the element is disabled or read-only")
+
+
+def _textual(info: dict) -> bool:
+    """Typed into key by key (not a list, not a date field); the page script's point() applies the same rule
+    before it focuses an element."""
+    tag, kind = info["tag"], info["type"]
+    date = tag == "INPUT" and kind in _DATE_TYPES
+    return not date and tag != "SELECT" and (tag == "TEXTAREA" or (tag == "INPUT" and kind not in _NOT_TEXT)
+                                             or info["editable"])
+
+
+async def type_text(target: Target, page: Any, text: str, enter: bool, timeout_s: float) -> None:
+    info = target.info
+    kind, tag = info["type"], info["tag"]
+    _check_typable(info)
     if tag == "SELECT":
         await _select(target, text)
         return
     if tag == "INPUT" and kind in _DATE_TYPES:
         await target.handle.fill(_as_date(text, kind), timeout=timeout_s * 1000)
-    elif tag == "TEXTAREA" or (tag == "INPUT" and kind not in _NOT_TEXT) or info["editable"]:
+    elif _textual(info):
         # focused with its text selected, the first keystroke replaces what the field held
         if await _aim(target, page, focus=True) is None:
             await target.handle.fill("", timeout=timeout_s * 1000)
-        elif not text:
-            await page.keyboard.press("Delete")
-        await page.keyboard.type(text)
+            await page.keyboard.type(text)
+        else:
+            await _keys(page, text, False)
     else:
         raise ActionError(f"the element ({tag.lower()}{' ' + kind if kind else ''}) is not editable; "
                           f"type into a textbox, combobox or select")
+    if enter:
+        await page.keyboard.press("Enter")
+
+
+async def _keys(page: Any, text: str, enter: bool) -> None:
+    """Type into the focused field whose text is selected: the first keystroke replaces it (no text: Delete)."""
+    if not text:
+        await page.keyboard.press("Delete")
+    await page.keyboard.type(text)
     if enter:
         await page.keyboard.press("Enter")
 

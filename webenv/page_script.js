@@ -528,6 +528,49 @@
       }
       return {x, y};
     },
+    // The element an id names, for an action: a text node stands for its element, a label for its control.
+    // With `pick`, an option of a <select> is chosen here, as the browser does when a person picks it from the
+    // list (clicking the <option> element itself does nothing): the answer is then 'selected' (or 'disabled').
+    target: (n, pick) => {
+      let e = el(n);
+      if (e && e.nodeType !== 1) e = e.parentElement;
+      if (e && e.tagName === 'LABEL' && e.control) e = e.control;
+      const sel = e && e.tagName === 'OPTION' ? e.closest('select') : null;
+      if (pick && sel) {
+        if (sel.disabled || e.disabled) return 'disabled';
+        if (sel.multiple) e.selected = !e.selected; else sel.value = e.value;
+        sel.dispatchEvent(new Event('input', {bubbles: true}));
+        sel.dispatchEvent(new Event('change', {bubbles: true}));
+        return 'selected';
+      }
+      return e;
+    },
+    // what kind of element it is, for typing
+    describe: (e) => {
+      const t = (e.getAttribute('type') || '').toLowerCase();
+      return {tag: e.tagName, type: t, editable: !!e.isContentEditable, disabled: !!e.disabled,
+              readonly: !!e.readOnly, autocomplete: (e.getAttribute('autocomplete') || '').toLowerCase(),
+              options: e.tagName === 'SELECT' ? Array.from(e.options).map(o => [o.label, o.value]) : null};
+    },
+    // An action's element and its aim in one call (no handle leaves the page): 'gone' (no such element),
+    // 'selected' / 'disabled' (an option, see target), else {info?, x?, y?, why?} as aim answers.
+    // `o`: {pick, info, aim, focus, notText, dates}; with `focus`, only an element typed into key by key is
+    // aimed at and focused (execute._check_typable and _textual: the same rule, the types from there).
+    point: (n, o) => {
+      const e = W.__rw.target(n, !!o.pick);
+      if (!e || typeof e === 'string') return e || 'gone';
+      const info = W.__rw.describe(e);
+      const out = o.info ? {info} : {};
+      if (o.focus) {
+        const date = info.tag === 'INPUT' && (o.dates || []).includes(info.type);
+        const keyed = !date && info.tag !== 'SELECT' && (info.tag === 'TEXTAREA' || info.editable ||
+          (info.tag === 'INPUT' && !(o.notText || []).includes(info.type)));
+        const refused = info.type === 'password' || info.autocomplete === 'current-password' ||
+          info.autocomplete === 'new-password' || info.disabled || info.readonly;
+        if (!keyed || refused) return Object.assign(out, {why: 'not typed key by key'});
+      }
+      return o.aim ? Object.assign(out, W.__rw.aim(e, !!o.focus)) : out;
+    },
     // resolves with take() once no frame callback or short timer is pending (or SETTLE_CAP_MS passed)
     settled: () => new Promise((r) => {
       const t0 = performance.now();

@@ -203,7 +203,7 @@ class Session:
         # the load's own short timers and frame callbacks run too (a page that redirects itself 10 ms after
         # load): the first observation is of the page they leave, whatever the machine's load
         ends_before = watch.nav_ends
-        _, leaving = await _after_action(page, self.timeouts.settle_s)
+        _, leaving = await _after_action(self._reader[page], self.timeouts.settle_s)
         if leaving:
             await watch.settle(self.timeouts.settle_s, leaving_since=ends_before)
 
@@ -362,22 +362,13 @@ class Session:
             if resp is None and isinstance(action, A.GoBack) and page.url in ("about:blank", ""):
                 raise ActionError("there is no previous page in this tab")
         elif isinstance(action, (A.Click, A.Hover, A.Type)):
-            target = await execute.resolve(self._reader[page], action.id, pick=isinstance(action, A.Click),
-                                           info=isinstance(action, A.Type))
-            try:
-                if isinstance(action, A.Click):
-                    await execute.click(target, page, self.timeouts.action_s)
-                elif isinstance(action, A.Hover):
-                    await execute.hover(target, page, self.timeouts.action_s)
-                else:
-                    await execute.type_text(target, page, action.text, action.enter, self.timeouts.action_s)
-            finally:
-                await target.release()
+            await execute.act(self._reader[page], page, action, self.timeouts.action_s)
         else:
             raise ActionError(f"unsupported action {action!s}")
         n_pages = len(self.pages)
         settle_from = time.perf_counter()
-        opened, leaving = await _after_action(page, min(self.timeouts.settle_s, deadline - time.monotonic()))
+        opened, leaving = await _after_action(self._reader[page],
+                                              min(self.timeouts.settle_s, deadline - time.monotonic()))
         cap = max(0.0, min(self.timeouts.settle_s, deadline - time.monotonic()))
         if opened and len(self.pages) == n_pages:
             # the page opened a tab (window.open, a link to another window): wait for it to arrive, not a fixed time
@@ -418,12 +409,12 @@ def _quiet_done(task: asyncio.Task) -> None:
         task.exception()  # a release the gate could not take is lost with its actor; nothing to do here
 
 
-_SETTLE_JS = """() => window.__rw ? window.__rw.settled() : new Promise(r => {
+_SETTLE_JS = """window.__rw ? window.__rw.settled() : new Promise(r => {
   requestAnimationFrame(() => r([0, false])); setTimeout(() => r([0, false]), 50);
 })"""
 
 
-async def _after_action(page: Any, wait_s: float) -> tuple[int, bool]:
+async def _after_action(reader: PageReader, wait_s: float) -> tuple[int, bool]:
     """Let the work the action left for later run (frame callbacks, short timers: the page script
     knows which are pending), so navigations and requests it starts are seen by the watch before it
     waits for quiet. Returns how many window.open calls (and links to other windows) the page
@@ -431,7 +422,7 @@ async def _after_action(page: Any, wait_s: float) -> tuple[int, bool]:
     form submission or link click went uncancelled, or the document was gone before it could
     answer). `wait_s`: how long a busy page may take to answer."""
     try:
-        n, leaving = await asyncio.wait_for(page.evaluate(_SETTLE_JS), max(wait_s, 0.05))
+        n, leaving = await asyncio.wait_for(reader.main_eval(_SETTLE_JS, await_promise=True), max(wait_s, 0.05))
         return int(n or 0), bool(leaving)
     except PlaywrightError:  # the document went away under the call: a navigation is under way
         return 0, True
