@@ -15,10 +15,10 @@ ENV PYTHONUNBUFFERED=1 \
     ROLLWRIGHT_CHROMIUM=/usr/bin/chromium \
     RAY_USAGE_STATS_ENABLED=0
 
-# chromium: the browser pools; fonts: pages render text as on a desktop; wget: KubeRay's probes call it;
+# chromium: the browser pools (chromium-headless-shell: what they launch headless, webenv.find_chromium); fonts: pages render text as on a desktop; wget: KubeRay's probes call it;
 # tini: a pid 1 that reaps Chromium's zombies
 RUN apt-get update \
- && apt-get install -y --no-install-recommends chromium fonts-liberation fonts-dejavu-core wget ca-certificates tini \
+ && apt-get install -y --no-install-recommends chromium chromium-headless-shell fonts-liberation fonts-dejavu-core wget ca-certificates tini \
  && rm -rf /var/lib/apt/lists/*
 
 # uid 1000 named `ray`, as in Ray's own images, so the same pod security settings apply

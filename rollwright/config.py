@@ -221,6 +221,8 @@ def settings() -> dict[str, str]:
     """The environment variables rollwright reads, in one place."""
     return {
         "chromium": os.environ.get("ROLLWRIGHT_CHROMIUM", "/usr/bin/chromium"),
+        # headless browsers launch this when it exists (webenv.find_chromium); set empty: the one above
+        "headless_shell": os.environ.get("ROLLWRIGHT_HEADLESS_SHELL", "/usr/lib/chromium/chromium-headless-shell"),
         "ray_tmp": os.environ.get("ROLLWRIGHT_RAY_TMP", ""),
         "quiet": os.environ.get("ROLLWRIGHT_RAY_VERBOSE", "") == "",
         "ray_spill": os.environ.get("ROLLWRIGHT_RAY_SPILL", ""),

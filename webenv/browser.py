@@ -34,12 +34,33 @@ from webenv.urlpolicy import UrlPolicy
 CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
                   "--disable-sync", "--no-first-run", "--disable-dev-shm-usage",
                   # WebRTC sends UDP (STUN) to any address a page names, past both the URL policy's routes and
-                  # the proxy: no UDP but through a proxy, and ours carries none
-                  "--webrtc-ip-handling-policy=disable_non_proxied_udp"]
+                  # the proxy: no UDP but through a proxy, and ours carries none. The first is Chrome's
+                  # preference, the second the content layer's switch (the headless shell has no preferences)
+                  "--webrtc-ip-handling-policy=disable_non_proxied_udp",
+                  "--force-webrtc-ip-handling-policy=disable_non_proxied_udp"]
+# Debian's chromium-headless-shell package; its /usr/bin wrapper starts this without exec, so the browser's pid
+# (Browser.pid) would be the wrapper's
+HEADLESS_SHELL = "/usr/lib/chromium/chromium-headless-shell"
 
 
-def find_chromium() -> str | None:
-    """$ROLLWRIGHT_CHROMIUM, else /usr/bin/chromium, else None (Playwright's own browser)."""
+def find_chromium(headless: bool = False) -> str | None:
+    """The Chromium to launch. Headless, the headless shell when one is installed ($ROLLWRIGHT_HEADLESS_SHELL,
+    else Debian's /usr/lib/chromium/chromium-headless-shell; the variable set empty turns it off); otherwise,
+    or without one, $ROLLWRIGHT_CHROMIUM, else /usr/bin/chromium, else None (Playwright's own browser).
+
+    Why the shell: the same Blink and V8 (Debian builds both from one source), minus Chrome's browser
+    window. Headless Chrome still lays out and paints a tab strip and a toolbar for every context's window
+    and redraws them on every load; measured on the scripted teacher (bench/pipeline.py), that was most
+    of the browser process's 80 ms of CPU per step, and a context with its first page cost 250 ms of it
+    (65 ms in the shell)."""
+    if headless:
+        shell = os.environ.get("ROLLWRIGHT_HEADLESS_SHELL")
+        if shell and not os.access(shell, os.X_OK):
+            raise FileNotFoundError(f"ROLLWRIGHT_HEADLESS_SHELL={shell} is not an executable")
+        if shell is None and os.access(HEADLESS_SHELL, os.X_OK):
+            shell = HEADLESS_SHELL
+        if shell:
+            return shell
     env = os.environ.get("ROLLWRIGHT_CHROMIUM")
     if env:
         if not os.access(env, os.X_OK):
@@ -114,7 +135,7 @@ class Browser:
             return self
         from playwright.async_api import async_playwright  # heavy: only when a browser starts
 
-        exe = self.executable_path or find_chromium()
+        exe = self.executable_path or find_chromium(self.headless)
         proxy = None
         if isinstance(self.proxy, SafeProxy) and not self.proxy.started:
             await self.proxy.start()
