@@ -62,7 +62,7 @@ import secrets
 import threading
 from collections import OrderedDict
 from typing import Any
-from urllib.parse import urlsplit
+from urllib.parse import quote, urlsplit
 
 from rollwright.schema import PageState
 
@@ -157,15 +157,18 @@ class OracleClient:
         self._client = None
 
     async def state(self, session_id: str) -> PageState | None:
-        import httpx
+        """The session's state; None when no page was served to it. Raises HttpError when the oracle
+        cannot be read (unreachable, or an answer other than 200 or 404)."""
+        from sites.keepalive import HttpError, KeepAliveGet
 
-        if self._client is None:
-            self._client = httpx.AsyncClient(timeout=self.timeout, headers={KEY_HEADER: self.key}, trust_env=False)
-        r = await self._client.get(f"{self.oracle_url}/state/{session_id}")
-        if r.status_code == 404:
+        if self._client is None:  # kept-alive connections, opened in the loop that reads (sites.keepalive)
+            self._client = KeepAliveGet(self.oracle_url, {KEY_HEADER: self.key}, self.timeout)
+        status, body = await self._client.get(f"/state/{quote(session_id, safe='')}")
+        if status == 404:
             return None
-        r.raise_for_status()
-        return PageState.model_validate_json(r.content)
+        if status != 200:
+            raise HttpError(f"the oracle answered {status} for session {session_id[:80]!r}: {body[:200]!r}")
+        return PageState.model_validate_json(body)
 
     async def aclose(self) -> None:
         if self._client is not None:
