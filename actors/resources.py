@@ -223,6 +223,12 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
 
             gate = make_host_gate(Limits.of(cfg.politeness))
             started.append(gate)
+        w = cfg.windows
+        # the run folder may be a path on the driver's machine: the sink writes from there. Started before the
+        # pools, so its process starts while Chromium does, not under the run's first episodes
+        sink = make_sink(cfg.out, w.sink_batch_rows, w.sink_batch_mb, w.sink_flush_s,
+                         strategy=pin(driver_node()) if layout is not None else None)
+        started.append(sink)
         n = cfg.n_pools()
         per_pool = -(-cfg.concurrency // n)
         make = pool_factory or make_pool
@@ -244,10 +250,7 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
         curator = make_curator(cfg.agree or step_judges, cfg.dataset) if cfg.curate and step_judges else None
         if curator is not None:
             started.append(curator)
-        w = cfg.windows
-        # the run folder may be a path on the driver's machine: the sink writes from there
-        sink = make_sink(cfg.out, w.sink_batch_rows, w.sink_batch_mb, w.sink_flush_s,
-                         strategy=pin(driver_node()) if layout is not None else None)
+        ray.get(sink.pending.remote(), timeout=180)  # up before the first episode (its start overlapped the pools')
         return Resources(tasks=tasks, pools=pools, judges=judges, curator=curator, sink=sink,
                          policy_label=policy_label(pspec), sites=sites, sites_info=info, servers=servers, gate=gate,
                          layout=layout)
