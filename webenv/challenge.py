@@ -90,7 +90,7 @@ def detect_challenge(obs: Any) -> str | None:
         if vendor:
             return f"captcha: {vendor} frame"
     top = f"{title}\n{tree[:TOP_CHARS]}"
-    m = _WIDGET_TITLE.search(tree)
+    m = _WIDGET_TITLE.search(tree) if _may_name_a_frame(tree) else None
     if m:
         return f"captcha: a frame titled '{m.group(1)}'"
     for kind, pattern in (("human check", _HUMAN_CHECK), ("browser check", _BROWSER_CHECK),
@@ -104,6 +104,14 @@ def detect_challenge(obs: Any) -> str | None:
     if status in (403, 429) and len(_text_only(tree)) < EMPTY_PAGE_CHARS:
         return f"HTTP {status} with an empty page"
     return None
+
+
+def _may_name_a_frame(tree: str) -> bool:
+    """Whether `_WIDGET_TITLE` can match: the word "iframe" in any case. A substring test first, since the
+    case-blind pattern over a results page's whole tree cost 1.3 ms per observation; the two characters
+    that match "i" case-blind but do not lower to it (dotless i, dotted capital I) send the tree to the
+    pattern itself."""
+    return "iframe" in tree.lower() or "\u0131" in tree or "\u0130" in tree
 
 
 def _short(tree: str) -> bool:
