@@ -37,7 +37,8 @@ chromium:
 	@# the headless shell (headless browsers launch it when present: webenv.find_chromium); optional
 	@if [ ! -x /usr/lib/chromium/chromium-headless-shell ] && command -v apt-get >/dev/null && [ "$$(id -u)" = 0 ]; then \
 	  echo "setup: Chromium's headless shell from Debian (apt-get install -y chromium-headless-shell)"; \
-	  apt-get install -y -q chromium-headless-shell >/dev/null 2>&1 || echo "setup: no headless shell; full Chromium runs headless"; fi
+	  (apt-get install -y -q chromium-headless-shell >/dev/null 2>&1 || (apt-get update -q >/dev/null 2>&1 && apt-get install -y -q chromium-headless-shell >/dev/null 2>&1)) \
+	  || echo "setup: no headless shell; full Chromium runs headless"; fi
 
 # the docs first: a broken link, a missing page or a reference that no longer builds fails in seconds
 test: setup
