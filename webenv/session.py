@@ -420,9 +420,14 @@ async def _after_action(reader: PageReader, wait_s: float) -> tuple[int, bool]:
     waits for quiet. Returns how many window.open calls (and links to other windows) the page
     made since the last action, and whether the document is being left (its beforeunload fired, a
     form submission or link click went uncancelled, or the document was gone before it could
-    answer). `wait_s`: how long a busy page may take to answer."""
+    answer). `wait_s`: how long a busy page may take to answer.
+
+    Asked through Playwright's page, not the reader's own CDP session: its answer then comes after the
+    page's events of the same moments, so a request the action started (a suggestion list's fetch on
+    each keystroke) is in the watch before the watch is asked for quiet. Over the other session the
+    answer could overtake that request's event, and the step end before the list arrived."""
     try:
-        n, leaving = await asyncio.wait_for(reader.main_eval(_SETTLE_JS, await_promise=True), max(wait_s, 0.05))
+        n, leaving = await asyncio.wait_for(reader.page.evaluate(_SETTLE_JS), max(wait_s, 0.05))
         return int(n or 0), bool(leaving)
     except PlaywrightError:  # the document went away under the call: a navigation is under way
         return 0, True
