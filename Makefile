@@ -20,7 +20,8 @@ define step
 endef
 
 $(STAMP): pyproject.toml
-	@test -x $(BIN)/python || { echo "setup: virtual environment $(VENV)"; $(PY) -m venv $(VENV); }
+	@# a venv whose creation was cut short (no pip in it) is made again, not used
+	@test -x $(BIN)/python -a -x $(BIN)/pip || { echo "setup: virtual environment $(VENV)"; rm -rf $(VENV); $(PY) -m venv $(VENV); }
 	@: > $(LOG)
 	$(call step,pip,$(BIN)/pip install -q --upgrade pip)
 	$(call step,torch 2.13.0 (CPU wheel),$(BIN)/pip install -q torch==2.13.0)
