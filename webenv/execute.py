@@ -78,7 +78,7 @@ async def act(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type,
 async def _in_top(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type, n: int) -> bool:
     """The action on an element of the top frame without an element handle; False when it needs one."""
     typing = isinstance(action, A.Type)
-    opts = {"pick": isinstance(action, A.Click), "info": typing, "aim": True, "focus": typing,
+    opts = {"pick": isinstance(action, A.Click), "info": typing, "focus": typing,
             "notText": sorted(_NOT_TEXT), "dates": sorted(_DATE_TYPES)}
     try:
         got = await reader.main_eval(f"window.__rw ? window.__rw.point({n}, {json.dumps(opts)}) : null")

@@ -154,15 +154,14 @@ class PageReader:
         got = self._owner[frame] = f"{pkey}.{n}" if pkey else str(n)
         return got
 
-    async def main_eval(self, expression: str, *, await_promise: bool = False) -> Any:
+    async def main_eval(self, expression: str) -> Any:
         """`expression`'s value in the top frame's document, over the page's own CDP session: one hop fewer
         than `frame.evaluate`, and Playwright's helper scripts (its utility script, and its injected script,
         a third of a megabyte compiled in every document where an element handle is made) never enter the
         page. Raises PlaywrightError when the page throws or its document is gone (a navigation)."""
         if self._cdp is None:
             self._cdp = RawCDP(await self.page.context.new_cdp_session(self.page))
-        res = await self._cdp.send("Runtime.evaluate", {"expression": expression, "returnByValue": True,
-                                                        "awaitPromise": await_promise})
+        res = await self._cdp.send("Runtime.evaluate", {"expression": expression, "returnByValue": True})
         if "exceptionDetails" in res:
             raise PlaywrightError(first_line(str(res["exceptionDetails"].get("exception", {}).get("description")
                                                  or res["exceptionDetails"].get("text"))))

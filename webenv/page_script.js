@@ -554,7 +554,7 @@
     },
     // An action's element and its aim in one call (no handle leaves the page): 'gone' (no such element),
     // 'selected' / 'disabled' (an option, see target), else {info?, x?, y?, why?} as aim answers.
-    // `o`: {pick, info, aim, focus, notText, dates}; with `focus`, only an element typed into key by key is
+    // `o`: {pick, info, focus, notText, dates}; with `focus`, only an element typed into key by key is
     // aimed at and focused (execute._check_typable and _textual: the same rule, the types from there).
     point: (n, o) => {
       const e = W.__rw.target(n, !!o.pick);
@@ -569,7 +569,7 @@
           info.autocomplete === 'new-password' || info.disabled || info.readonly;
         if (!keyed || refused) return Object.assign(out, {why: 'not typed key by key'});
       }
-      return o.aim ? Object.assign(out, W.__rw.aim(e, !!o.focus)) : out;
+      return Object.assign(out, W.__rw.aim(e, !!o.focus));
     },
     // resolves with take() once no frame callback or short timer is pending (or SETTLE_CAP_MS passed)
     settled: () => new Promise((r) => {
