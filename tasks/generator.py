@@ -17,6 +17,7 @@ import hashlib
 import math
 import random
 from collections.abc import Callable
+from urllib.parse import urlsplit
 
 from rollwright.schema import Task
 from sites.catalog import SITES, SiteSpec, site_by_name
@@ -85,6 +86,15 @@ def make_infeasible(inv: Inventory, d: Draft) -> Draft | None:
     return Draft(d.site, d.product, values, d.places, d.hotel, d.child_ages)
 
 
+def _digest(task: Task) -> str:
+    """Six hex digits of the task as drawn, its start URL without the port: the offline web listens on a free
+    port each run, and an id that changed with it would make a resumed collect redo every episode (and give the
+    scripted teacher, whose mistakes are drawn per task id, other mistakes on every run)."""
+    u = urlsplit(task.start_url)
+    neutral = task.model_copy(update={"start_url": u._replace(netloc=u.hostname or "").geturl()})
+    return hashlib.sha256(neutral.model_dump_json().encode()).hexdigest()[:6]
+
+
 def generate(n: int, seed: int = 0, today: dt.date | None = None, sites: str | list[str] = "all",
              port: int = 8700, infeasible_rate: float = INFEASIBLE_RATE, inventory: Inventory | None = None,
              progress: Callable[[int], None] | None = None, variants: int = 0, variant_seed: int = 0) -> list[Task]:
@@ -132,7 +142,7 @@ def generate(n: int, seed: int = 0, today: dt.date | None = None, sites: str | l
         texts.add(text)
         keys.add(key)
         # the index keeps ids readable; the hash keeps sets drawn for another day from reusing an id
-        digest = hashlib.sha256(t.model_dump_json().encode()).hexdigest()[:6]
+        digest = _digest(t)
         out.append(t.model_copy(update={"task_id": f"gen-{seed}-{len(out):06d}-{digest}"}))
         if progress:
             progress(1)

@@ -1,3 +1,4 @@
+import datetime
 import random
 from collections import Counter
 
@@ -19,6 +20,16 @@ def test_same_seed_same_tasks_other_seed_other_tasks(generated, inventory, today
     assert [t.model_dump() for t in again] == [t.model_dump() for t in generated]
     other = generate(200, seed=8, today=today, inventory=inventory)
     assert len({t.intent for t in other} & {t.intent for t in generated}) < 5
+
+
+def test_ids_do_not_depend_on_the_port_the_web_listens_on(inventory, today):
+    """A collect starts the offline web on a free port: a resumed run must find its episodes under the same ids."""
+    a = generate(30, seed=7, today=today, inventory=inventory, port=8700)
+    b = generate(30, seed=7, today=today, inventory=inventory, port=41234)
+    assert [t.task_id for t in a] == [t.task_id for t in b]
+    assert {t.start_url.split("/")[2].split(":")[1] for t in b} == {"41234"}
+    other_day = generate(30, seed=7, today=today + datetime.timedelta(days=1), port=8700)
+    assert len({t.task_id for t in a} & {t.task_id for t in other_day}) < 3
 
 
 def test_deduplicated_text_and_constraint_sets(generated):
