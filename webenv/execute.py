@@ -24,12 +24,14 @@ from webenv.frames import PageReader
 
 # the element for an id, and what kind of element it is (the page script's target and describe: see there)
 _TARGET_JS = "([n, pick]) => window.__rw ? window.__rw.target(n, pick) : null"
-_INFO_JS = "(el) => window.__rw.describe(el)"
+_INFO_JS = "(el, o) => window.__rw.describe(el, o)"
 _NOT_TEXT = {"button", "checkbox", "radio", "submit", "reset", "file", "image", "hidden", "color", "range"}
 _DATE_TYPES = {"date": "%Y-%m-%d", "datetime-local": "%Y-%m-%dT%H:%M", "month": "%Y-%m", "week": None, "time": "%H:%M"}
 _DATE_IN = ("%Y-%m-%d", "%m/%d/%Y", "%d.%m.%Y", "%B %d, %Y", "%b %d, %Y", "%d %B %Y", "%d %b %Y", "%Y/%m/%d",
             "%Y-%m-%dT%H:%M", "%Y-%m-%d %H:%M", "%H:%M", "%I:%M %p", "%Y-%m")
 _ID_RE = re.compile(r"^(?:(\d+)\.)?(\d+)$")
+# what the page script's describe() needs to tell how an element takes text (the rule is written there, once)
+_KINDS = {"notText": sorted(_NOT_TEXT), "dates": sorted(_DATE_TYPES)}
 
 
 _PENDING: set[asyncio.Future] = set()
@@ -78,8 +80,7 @@ async def act(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type,
 async def _in_top(reader: PageReader, page: Any, action: A.Click | A.Hover | A.Type, n: int) -> bool:
     """The action on an element of the top frame without an element handle; False when it needs one."""
     typing = isinstance(action, A.Type)
-    opts = {"pick": isinstance(action, A.Click), "info": typing, "focus": typing,
-            "notText": sorted(_NOT_TEXT), "dates": sorted(_DATE_TYPES)}
+    opts = {"pick": isinstance(action, A.Click), "info": typing, "focus": typing, **_KINDS}
     try:
         got = await reader.main_eval(f"window.__rw ? window.__rw.point({n}, {json.dumps(opts)}) : null")
     except PlaywrightError:
@@ -100,7 +101,7 @@ async def _in_top(reader: PageReader, page: Any, action: A.Click | A.Hover | A.T
         return True
     info = got["info"]
     _check_typable(info)
-    if not _textual(info) or "x" not in got:  # a list, a date, or a field the aim could not focus
+    if info["entry"] != "keys" or "x" not in got:  # a list, a date, or a field the aim could not focus
         return False
     await _keys(page, action.text, action.enter)
     return True
@@ -136,7 +137,7 @@ async def resolve(reader: PageReader, ident: str, *, pick: bool = False, info: b
             if done == "disabled":
                 raise ActionError("the option or its list is disabled")
             raise _no_element(ident)
-        kind = await el.evaluate(_INFO_JS) if info else {}
+        kind = await el.evaluate(_INFO_JS, _KINDS) if info else {}
     except PlaywrightError:
         raise ActionError(f"element [{ident}] could not be reached (its frame is navigating or gone)") from None
     return Target(el, kind, frame)
@@ -196,31 +197,23 @@ async def _pointer(target: Target, timeout_s: float, checked: Any, at_centre: An
 
 
 def _check_typable(info: dict) -> None:
-    if info["type"] == "password" or info["autocomplete"] in ("current-password", "new-password"):
+    """Refuse what the page script's describe() found refused (its `entry`: the rule is written there)."""
+    if info["entry"] == "password":
         raise ActionError("typing into password fields is refused (episodes never use credentials)")
-    if info["disabled"] or info["readonly"]:
+    if info["entry"] == "locked":
         raise ActionError("the element is disabled or read-only")
-
-
-def _textual(info: dict) -> bool:
-    """Typed into key by key (not a list, not a date field); the page script's point() applies the same rule
-    before it focuses an element."""
-    tag, kind = info["tag"], info["type"]
-    date = tag == "INPUT" and kind in _DATE_TYPES
-    return not date and tag != "SELECT" and (tag == "TEXTAREA" or (tag == "INPUT" and kind not in _NOT_TEXT)
-                                             or info["editable"])
 
 
 async def type_text(target: Target, page: Any, text: str, enter: bool, timeout_s: float) -> None:
     info = target.info
-    kind, tag = info["type"], info["tag"]
+    kind, tag, entry = info["type"], info["tag"], info["entry"]
     _check_typable(info)
-    if tag == "SELECT":
+    if entry == "list":
         await _select(target, text)
         return
-    if tag == "INPUT" and kind in _DATE_TYPES:
+    if entry == "date":
         await target.handle.fill(_as_date(text, kind), timeout=timeout_s * 1000)
-    elif _textual(info):
+    elif entry == "keys":
         # focused with its text selected, the first keystroke replaces what the field held
         if await _aim(target, page, focus=True) is None:
             await target.handle.fill("", timeout=timeout_s * 1000)

@@ -545,30 +545,36 @@
       }
       return e;
     },
-    // what kind of element it is, for typing
-    describe: (e) => {
+    // what kind of element it is, for typing, and how it takes text (`entry`): 'keys' (typed key by key),
+    // 'list' (a <select>), 'date' (a date or time input), 'password' or 'locked' (disabled, read-only: both
+    // refused), 'none' (not editable). The one place this rule is written; `o.notText` and `o.dates` are the
+    // input types execute.py names.
+    describe: (e, o) => {
       const t = (e.getAttribute('type') || '').toLowerCase();
-      return {tag: e.tagName, type: t, editable: !!e.isContentEditable, disabled: !!e.disabled,
-              readonly: !!e.readOnly, autocomplete: (e.getAttribute('autocomplete') || '').toLowerCase(),
-              options: e.tagName === 'SELECT' ? Array.from(e.options).map(o => [o.label, o.value]) : null};
+      const info = {tag: e.tagName, type: t, editable: !!e.isContentEditable, disabled: !!e.disabled,
+                    readonly: !!e.readOnly, autocomplete: (e.getAttribute('autocomplete') || '').toLowerCase(),
+                    options: e.tagName === 'SELECT' ? Array.from(e.options).map(x => [x.label, x.value]) : null};
+      const date = info.tag === 'INPUT' && ((o && o.dates) || []).includes(t);
+      if (t === 'password' || info.autocomplete === 'current-password' || info.autocomplete === 'new-password') {
+        info.entry = 'password';
+      } else if (info.disabled || info.readonly) info.entry = 'locked';
+      else if (info.tag === 'SELECT') info.entry = 'list';
+      else if (date) info.entry = 'date';
+      else if (info.tag === 'TEXTAREA' || info.editable ||
+               (info.tag === 'INPUT' && !((o && o.notText) || []).includes(t))) info.entry = 'keys';
+      else info.entry = 'none';
+      return info;
     },
     // An action's element and its aim in one call (no handle leaves the page): 'gone' (no such element),
     // 'selected' / 'disabled' (an option, see target), else {info?, x?, y?, why?} as aim answers.
     // `o`: {pick, info, focus, notText, dates}; with `focus`, only an element typed into key by key is
-    // aimed at and focused (execute._check_typable and _textual: the same rule, the types from there).
+    // aimed at and focused.
     point: (n, o) => {
       const e = W.__rw.target(n, !!o.pick);
       if (!e || typeof e === 'string') return e || 'gone';
-      const info = W.__rw.describe(e);
+      const info = W.__rw.describe(e, o);
       const out = o.info ? {info} : {};
-      if (o.focus) {
-        const date = info.tag === 'INPUT' && (o.dates || []).includes(info.type);
-        const keyed = !date && info.tag !== 'SELECT' && (info.tag === 'TEXTAREA' || info.editable ||
-          (info.tag === 'INPUT' && !(o.notText || []).includes(info.type)));
-        const refused = info.type === 'password' || info.autocomplete === 'current-password' ||
-          info.autocomplete === 'new-password' || info.disabled || info.readonly;
-        if (!keyed || refused) return Object.assign(out, {why: 'not typed key by key'});
-      }
+      if (o.focus && info.entry !== 'keys') return Object.assign(out, {why: 'not typed key by key'});
       return Object.assign(out, W.__rw.aim(e, !!o.focus));
     },
     // resolves with take() once no frame callback or short timer is pending (or SETTLE_CAP_MS passed)

@@ -1,13 +1,11 @@
 """One episode's browser: a fresh BrowserContext, its tabs, observe() and step().
 
 Why a context per episode: no cookies, storage or cache leak from one episode
-into the next. The context's route handler applies the UrlPolicy to every
-request the page makes (navigations, iframes, subresources, popups), so a page
-cannot take the agent where `goto` may not. With a politeness gate (webenv.politeness), a main-frame
-document request (a page load; not its subresources) also waits for its host's turn, within the
-step's deadline, and tells the gate how it ended. Every observe and step runs under
-a deadline; agent mistakes come back as `action_error`, page trouble as
-`error`, and only a dead renderer or browser raises (BrowserCrashed).
+into the next. Every request the context makes goes through webenv.routing (the
+URL policy, and the politeness gate for page loads), so a page cannot take the
+agent where `goto` may not. Every observe and step runs under a deadline; agent
+mistakes come back as `action_error`, page trouble as `error`, and only a dead
+renderer or browser raises (BrowserCrashed).
 """
 
 from __future__ import annotations
@@ -16,7 +14,6 @@ import asyncio
 import time
 import uuid
 from typing import Any
-from urllib.parse import urlsplit
 
 from playwright.async_api import Error as PlaywrightError
 
@@ -27,12 +24,12 @@ from webenv.errors import ActionError, BrowserCrashed, first_line
 from webenv.frames import PAGE_SCRIPT, PageReader
 from webenv.observation import Observation
 from webenv.politeness import HostGate
+from webenv.routing import Routing
 from webenv.timeouts import Timeouts
 from webenv.urlpolicy import UrlPolicy
 from webenv.watch import PageWatch
 
 DEFAULT_MAX_TREE_CHARS = 200_000
-LOAD_MARGIN_S = 1.0  # of a step's time, left to the page load itself after a wait for its host's turn
 
 
 class Session:
@@ -57,10 +54,7 @@ class Session:
         self._pending_error: str | None = None
         self._new_page = asyncio.Event()
         self.gate = gate
-        self._loads: dict[Any, str] = {}  # page-load request -> its gate ticket
-        self._doc_status: dict[Any, int] = {}  # page -> HTTP status of its last main-document response
-        self._deadline: float | None = None  # when the step (or first load) under way must end
-        self._tasks: set[asyncio.Task] = set()
+        self.routing = Routing(policy, gate, timeouts.step_s, self._watch.get)
         self.last_settle_s = 0.0  # how long the last element action waited for the page to settle (bench.env)
         context.on("page", self._on_page)
 
@@ -69,97 +63,17 @@ class Session:
         """Put every request and socket of the context under the policy, then open the first tab at
         `url` (`Browser.new_session` calls it). A start page that fails to load does not raise: the
         first observation reports it as its error."""
-        await self.context.route("**/*", self._route)
-        await self.context.route_web_socket("**/*", self._route_ws)
+        await self.routing.install(self.context)
         # before the page script, which keeps a reference to it: the page tells of its changes
         await self.context.expose_binding("__rwChanged", self._on_changed)
         await self.context.add_init_script(PAGE_SCRIPT)
-        self._deadline = time.monotonic() + self.timeouts.step_s
+        self.routing.deadline = time.monotonic() + self.timeouts.step_s
         try:
             await self._open(url)
         except ActionError as e:
             self._pending_error = str(e)
         finally:
-            self._deadline = None
-
-    async def _route(self, route: Any) -> None:
-        req = route.request
-        reason = self.policy.check(req.url)
-        if reason is None and self.gate is not None and _page_load(req):
-            reason = await self._admit(req)
-        if reason is None:
-            try:
-                await route.continue_()
-            except PlaywrightError:
-                self._release(req, None)  # the page or its context closed while the request waited
-            return
-        try:
-            nav = req.is_navigation_request()
-            if nav and req.frame.parent_frame is None:
-                w = self._watch.get(req.frame.page)
-                if w is not None:
-                    w.refused.append(f"navigation to {req.url[:200]} refused: {reason}")
-            await route.abort("aborted" if nav else "blockedbyclient")
-        except PlaywrightError:
-            pass  # closed meanwhile (the request dies with it), or a service worker's request (no frame)
-
-    async def _admit(self, req: Any) -> str | None:
-        """Wait for the host's turn (at most what is left of the step, less the load's own time);
-        None when the load may go, else why not."""
-        host = (urlsplit(req.url).hostname or "").lower()
-        if not host:
-            return None
-        left = (self._deadline - time.monotonic()) if self._deadline else self.timeouts.step_s
-        try:
-            grant = await self.gate.acquire(host, max(0.0, left - LOAD_MARGIN_S))
-        except Exception as e:  # a gate that cannot answer (its actor died): no load goes unpaced
-            return f"politeness: the host gate did not answer ({first_line(e)})"
-        if grant.refused:
-            return grant.refused
-        self._loads[req] = grant.ticket
-        return None
-
-    def _load_done(self, req: Any) -> None:
-        """A request of the page finished or failed: for a main-frame document, keep its status for the
-        observation and, if the gate let it through, tell the gate how it ended (the response came with
-        the event: no round trip)."""
-        if req not in self._loads and not _page_load(req):
-            return
-        status, retry_after = None, None
-        try:
-            resp = req.existing_response  # a property (Playwright 1.5x): the response came with the event
-            if resp is not None:
-                status, retry_after = resp.status, resp.headers.get("retry-after")
-                refused = resp.headers.get("x-rollwright-refused")
-                if refused:  # our egress proxy's answer, not the site's: a refusal, told as one
-                    status = None
-                    w = self._watch.get(req.frame.page)
-                    if w is not None:
-                        w.refused.append(f"navigation to {req.url[:200]} refused by the proxy: {refused[:200]}")
-                self._doc_status[req.frame.page] = status
-        except PlaywrightError:
-            pass  # its page closed meanwhile: no status to keep
-        self._release(req, status, retry_after)
-
-    def _release(self, req: Any, status: int | None, retry_after: str | None = None) -> None:
-        ticket = self._loads.pop(req, None)
-        if ticket is None or self.gate is None:
-            return
-        task = asyncio.ensure_future(self.gate.release(ticket, status, retry_after))
-        self._tasks.add(task)
-        task.add_done_callback(_quiet_done)
-        task.add_done_callback(self._tasks.discard)
-
-    async def _route_ws(self, ws: Any) -> None:
-        """WebSockets bypass request routing; the same policy applies to them."""
-        reason = self.policy.check(ws.url)
-        try:
-            if reason is None:
-                ws.connect_to_server()
-            else:
-                await ws.close(code=1008, reason="refused by the URL policy")
-        except PlaywrightError:
-            pass  # the page closed first: the socket is gone either way
+            self.routing.deadline = None
 
     def _on_changed(self, source: dict, _version: Any = None) -> None:
         reader = self._reader.get(source.get("page"))
@@ -175,8 +89,7 @@ class Session:
         self._new_page.set()
         self.active = page  # a tab the site opens (target=_blank, window.open) comes to the front
         page.on("close", self._on_close)
-        page.on("requestfinished", self._load_done)  # PageWatch listens to these too: no extra traffic
-        page.on("requestfailed", self._load_done)
+        self.routing.watch_page(page)
 
     def _on_close(self, page: Any) -> None:
         if page in self.pages:
@@ -274,7 +187,7 @@ class Session:
         main = page.main_frame
         return Observation(url=reader.url or page.url, title=title, tabs=tabs, axtree=text, screenshot=shot,
                            truncated=truncated, frames=[f.url for f in page.frames if f is not main],
-                           status=self._doc_status.get(page))
+                           status=self.routing.status(page))
 
     async def _tabs(self, skip: Any = None) -> list[Tab]:
         """Tabs in opening order; the title of `skip` is left empty for the caller to fill."""
@@ -296,7 +209,7 @@ class Session:
         if self.done:
             action_error = "the episode has ended (stop was called)"
         else:
-            self._deadline = time.monotonic() + self.timeouts.step_s
+            self.routing.deadline = time.monotonic() + self.timeouts.step_s
             try:
                 await asyncio.wait_for(self.act(action), self.timeouts.step_s)
             except ActionError as e:
@@ -309,7 +222,7 @@ class Session:
                 self._check_alive()
                 action_error = f"{action} failed: {first_line(e)}"
             finally:
-                self._deadline = None
+                self.routing.deadline = None
         self._check_alive()
         refused = []
         if self.active is not None:
@@ -388,25 +301,11 @@ class Session:
             return
         self.closed = True
         self.browser.forget(self)
-        for req in list(self._loads):  # loads the closing context cuts short give their slots back
-            self._release(req, None)
+        self.routing.close()
         try:
             await asyncio.wait_for(self.context.close(), 10.0)
         except (PlaywrightError, asyncio.TimeoutError):
             pass  # the browser is gone or hung: its contexts go with it (restart() or close() of the browser)
-
-
-def _page_load(req: Any) -> bool:
-    """A main-frame document request: what a person's click or a typed address costs a site."""
-    try:
-        return req.resource_type == "document" and req.frame.parent_frame is None
-    except PlaywrightError:  # a service worker's request has no frame
-        return False
-
-
-def _quiet_done(task: asyncio.Task) -> None:
-    if not task.cancelled():
-        task.exception()  # a release the gate could not take is lost with its actor; nothing to do here
 
 
 _SETTLE_JS = """window.__rw ? window.__rw.settled() : new Promise(r => {
