@@ -7,7 +7,7 @@ origin, host and port, and nothing else, and the oracle stays on the node's loop
 that node's pools read it (for the page states they record; the oracle judge reads the records,
 never the oracle). Pools are pinned hard: one restarted elsewhere would still point at the sites of
 the node it left. A lost node takes its own group with it; the driver resubmits the group's
-episodes to the pools still alive (actors.pipeline).
+episodes to the pools still alive (actors.driver).
 
 A node that joins while a run goes on gets a group too (`Layout.grow`), so it takes episodes.
 

@@ -1,6 +1,6 @@
 """Bringing up what one collect needs: sites, tasks, LLM servers, browser pools, judges, sink.
 
-Why apart from the loop: the driver loop (actors.pipeline) only moves
+Why apart from the loop: the driver loop (actors.driver) only moves
 references; this module decides what runs where, and tears it all down in
 reverse order, so a failed start leaves no process behind.
 """
