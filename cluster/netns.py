@@ -65,6 +65,7 @@ class Worker:
     ip: str
     alive: bool = False
     node_id: str = ""  # Ray's id for it, once the GCS has it
+    temp_dir: str = ""  # its own disk: see NetnsCluster._new_worker
 
 
 class NetnsCluster:
@@ -156,7 +157,11 @@ class NetnsCluster:
     def _new_worker(self) -> Worker:
         """A namespace with its end of a veth pair on the bridge and the next address (no Ray in it yet)."""
         i = len(self.workers)
-        w = Worker(i, f"{PREFIX}-{self.tag}-{i}", f"rwv{self.tag}-{i}", self.worker_ip(i))
+        # a temp dir of its own, as a machine has its own disk: each node's runtime-env agent deletes and
+        # unpacks a job's working_dir afresh in its temp dir, so nodes sharing one would delete the files
+        # another node's workers are importing (a job failed at once with "No such file" that way)
+        w = Worker(i, f"{PREFIX}-{self.tag}-{i}", f"rwv{self.tag}-{i}", self.worker_ip(i),
+                   temp_dir=tempfile.mkdtemp(prefix=f"rw-netnode-{self.tag}-{i}-", dir="/tmp"))
         self.workers.append(w)
         ip("netns", "add", w.ns)
         ip("link", "add", w.veth, "type", "veth", "peer", "name", "eth0", "netns", w.ns)
@@ -188,9 +193,10 @@ class NetnsCluster:
         them all alive."""
         todo = new
         for attempt in range(tries):
-            # one log monitor per machine (the head's): every node's logs are in the one temp dir
+            # no log monitor on the workers (a process each, on 2 cores): their logs stay in their temp dirs
             procs = [(w, self._ray_start(["--address", self.address, "--node-ip-address", w.ip,
-                                          "--num-cpus", str(self.cpus), "--include-log-monitor", "false"], ns=w.ns))
+                                          "--num-cpus", str(self.cpus), "--include-log-monitor", "false",
+                                          "--temp-dir", w.temp_dir], ns=w.ns))
                      for w in todo]
             if head is not None and attempt == 0:
                 if not self._started(head, "head"):
@@ -268,7 +274,8 @@ class NetnsCluster:
             ip("netns", "del", w.ns, check=False)
             ip("link", "del", w.veth, check=False)
         ip("link", "del", self.bridge, check=False)
-        shutil.rmtree(self.temp_dir, ignore_errors=True)
+        for d in [self.temp_dir, *(w.temp_dir for w in self.workers)]:
+            shutil.rmtree(d, ignore_errors=True)
 
     def _head_processes(self) -> set[int]:
         """Processes naming this cluster's temp dir (its daemons and workers) or its GCS address (Ray's
