@@ -12,6 +12,7 @@ import os
 from typing import Any
 
 from rollwright.config import settings
+from rollwright.ray_env import one_machine_env
 
 
 def quiet_env() -> None:
@@ -50,6 +51,7 @@ def init_ray(address: str | None = None, *, num_cpus: int | None = None,
     if joining:
         ray.init(address=address or os.environ["RAY_ADDRESS"], **kw)  # inside a Ray job: its cluster
     else:
+        one_machine_env()
         tmp = settings()["ray_tmp"]
         ray.init(num_cpus=num_cpus or max(2, os.cpu_count() or 2), include_dashboard=False,
                  object_store_memory=object_store_mb * 2**20, **({"_temp_dir": tmp} if tmp else {}), **spill, **kw)

@@ -20,8 +20,10 @@ def ray_session():
     """One local Ray for the whole test run (actors, cluster and train tests share it): small,
     quiet, its temp dir under /tmp, torn down at the end."""
     from actors.runtime import quiet_env
+    from rollwright.ray_env import one_machine_env
 
     quiet_env()
+    one_machine_env()
     os.environ.setdefault("RAY_TRAIN_HEALTH_CHECK_INTERVAL_S", "0.5")  # notice a finished or dead worker sooner
     import ray
     import ray.data
