@@ -14,14 +14,14 @@
 3. memory per concurrent episode: Chromium's PSS with 8 sessions open
    against 1.
 
-    .venv/bin/python -m bench.pipeline [--tasks 12] [--concurrency 4,8] [--baseline REV] [--small 50]
-                                       [--big 150] [--full] [--skip-memory] [--no-write]
+    .venv/bin/python -m bench.pipeline [--tasks 12] [--concurrency 4,8] [--rounds 1] [--baseline REV]
+                                       [--small 50] [--big 150] [--full] [--skip-memory] [--no-write]
 
 --baseline REV times the plain loop of an older commit too (a temporary git worktree of it, the same
 venv), first and last in each level's sequence, and reports this code's rate over it.
 
 Quick size (`make bench`): 12 generated tasks per timed run, peak memory of 50 against 150 tasks;
-`--full`: 24 tasks per run, 100 against 1,000 tasks (the size the memory target is set for).
+`--full`: 24 tasks per run, two rounds, 100 against 1,000 tasks (the size the memory target is set for).
 Writes the `## pipeline` section of bench/RESULTS.md.
 """
 
@@ -243,9 +243,10 @@ class Baseline:
 
 
 def speed(tasks: list[Any], info: dict[str, Any], concurrency: int, max_steps: int, warm: int,
-          baseline: Baseline | None = None) -> dict[str, Any]:
-    """Warm both loops up, then plain, Ray, Ray, plain over all the tasks; with a baseline, its plain loop
-    runs first and last, so the old code's rate brackets the new one's in time.
+          baseline: Baseline | None = None, rounds: int = 1) -> dict[str, Any]:
+    """Warm both loops up, then `rounds` times plain, Ray, Ray, plain over all the tasks; with a baseline,
+    its plain loop runs first and last, so the old code's rate brackets the new one's in time. Each round
+    gives two ratios (Ray after plain, Ray before plain); more rounds, more pairs to average the noise over.
 
     The plain warm-up runs every task, so each search the timed runs make is already in the sites'
     caches; the Ray warm-up (the first `warm` tasks) starts Ray's workers and their imports."""
@@ -273,17 +274,23 @@ def speed(tasks: list[Any], info: dict[str, Any], concurrency: int, max_steps: i
         out["warm"] = [go("plain", tasks), go("ray", tasks[:warm])]  # plain: every task, as timed
         if baseline is not None:
             out["base"].append(go("base", tasks))
-        for kind in ("plain", "ray", "ray", "plain"):
-            out["runs"].append(go(kind, tasks))
+        for _ in range(rounds):
+            for kind in ("plain", "ray", "ray", "plain"):
+                out["runs"].append(go(kind, tasks))
         if baseline is not None:
             out["base"].append(go("base", tasks))
-    p1, r1, r2, p2 = out["runs"]
+    plain = [r["steps_per_s"] for r in out["runs"] if r["kind"] == "plain"]
     if out["base"]:
         base = sum(b["steps_per_s"] for b in out["base"]) / len(out["base"])
-        out["over_base"] = (p1["steps_per_s"] + p2["steps_per_s"]) / 2 / base
-    out["ratio_plain_first"] = r1["steps_per_s"] / p1["steps_per_s"]
-    out["ratio_ray_first"] = r2["steps_per_s"] / p2["steps_per_s"]
-    out["ratio"] = (out["ratio_plain_first"] + out["ratio_ray_first"]) / 2
+        out["over_base"] = sum(plain) / len(plain) / base
+    out["pairs"] = []  # per round: (plain, Ray) with plain first, then (plain, Ray) with Ray first
+    for i in range(0, len(out["runs"]), 4):
+        p1, r1, r2, p2 = out["runs"][i:i + 4]
+        out["pairs"] += [("plain first", p1["steps_per_s"], r1["steps_per_s"]),
+                         ("Ray first", p2["steps_per_s"], r2["steps_per_s"])]
+    ratios = [r / p for _, p, r in out["pairs"]]
+    out["ratio"] = sum(ratios) / len(ratios)
+    out["spread"] = max(ratios) - min(ratios)
     out["load"] = os.getloadavg()[0]
     return out
 
@@ -292,21 +299,20 @@ def report(a: argparse.Namespace, sps: list[dict[str, Any]], per: dict[str, Any]
            mem: dict[str, Any] | None) -> str:
     lines = []
     for sp in sps:
-        p1, r1, r2, p2 = sp["runs"]
         best = max(r["steps_per_s"] for r in sp["runs"])
+        rounds = len(sp["runs"]) // 4
         lines += [
-            f"steps/s of the scripted teacher, screenshots off, {a.tasks} generated tasks ({p1['steps']} steps) per "
-            f"run, **concurrency {sp['concurrency']}**, one sites process for every run; both loops warmed up first "
-            f"(plain on every task, so the sites' caches hold every search; Ray on {a.warm}, to start its workers), "
-            "then run " + ("baseline, " if sp["base"] else "") + "plain, Ray, Ray, plain"
+            f"steps/s of the scripted teacher, screenshots off, {a.tasks} generated tasks "
+            f"({sp['runs'][0]['steps']} steps) per run, **concurrency {sp['concurrency']}**, one sites process for "
+            f"every run; both loops warmed up first (plain on every task, so the sites' caches hold every search; "
+            f"Ray on {a.warm}, to start its workers), then run " + ("baseline, " if sp["base"] else "")
+            + ("plain, Ray, Ray, plain" if rounds == 1 else f"{rounds} times plain, Ray, Ray, plain")
             + (", baseline" if sp["base"] else "") + ":", "",
-            "| order | plain asyncio loop | through Ray | Ray / plain (target >= 0.9) |", "|---|---|---|---|",
-            f"| plain first | {p1['steps_per_s']:.2f} | {r1['steps_per_s']:.2f} | {sp['ratio_plain_first']:.2f}: "
-            f"{target(sp['ratio_plain_first'] >= 0.9)} |",
-            f"| Ray first | {p2['steps_per_s']:.2f} | {r2['steps_per_s']:.2f} | {sp['ratio_ray_first']:.2f}: "
-            f"{target(sp['ratio_ray_first'] >= 0.9)} |", "",
-            f"- mean of the two orders: **ratio {sp['ratio']:.2f}** ({target(sp['ratio'] >= 0.9)}); absolute rate, "
-            f"best run {best:.2f} steps/s (target >= 20 steps/s: {target(best >= 20)})."
+            "| round | order | plain asyncio loop | through Ray | Ray / plain (target >= 0.9) |", "|---|---|---|---|---|",
+            *[f"| {i // 2 + 1} | {order} | {p:.2f} | {r:.2f} | {r / p:.2f}: {target(r / p >= 0.9)} |"
+              for i, (order, p, r) in enumerate(sp["pairs"])], "",
+            f"- mean of the {len(sp['pairs'])} ratios: **{sp['ratio']:.2f}** ({target(sp['ratio'] >= 0.9)}); "
+            f"absolute rate, best run {best:.2f} steps/s (target >= 20 steps/s: {target(best >= 20)})."
             + (" Both loops run the same EpisodeRunner and keep pace, so the rate they share is the page work "
                "(observe/act settle waits in webenv, the sites), not Ray; it moves with the machine's load."
                if sp["ratio"] >= 0.9 else ""),
@@ -317,11 +323,10 @@ def report(a: argparse.Namespace, sps: list[dict[str, Any]], per: dict[str, Any]
                          f"and last in this sequence): {b} steps/s; this code's plain runs over it: "
                          f"**{sp['over_base']:.2f}x** (target >= 2x: {target(sp['over_base'] >= 2)})")
         if sp["load"] > (os.cpu_count() or 1):
-            spread = abs(sp["ratio_plain_first"] - sp["ratio_ray_first"])
             lines.append(f"- the load average ({sp['load']:.0f} when these runs ended) was above the core count, so "
-                         f"each run competed with other work for the CPU: the two orders' ratios differ by "
-                         f"{spread:.2f}, which bounds how far one ratio can be trusted here; their mean is the figure "
-                         "to read.")
+                         f"each run competed with other work for the CPU: the ratios differ by up to "
+                         f"{sp['spread']:.2f}, which bounds how far one ratio can be trusted here; their mean is the "
+                         "figure to read.")
     if per:
         lines.append(f"- memory per concurrent episode: Chromium tree PSS {per['pss_1_mib']:.0f} MiB with 1 session, "
                      f"{per['pss_8_mib']:.0f} MiB with 8: **{per['per_episode_mib']:.1f} MiB PSS per concurrent "
@@ -348,6 +353,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--baseline", default=None, metavar="REV",
                     help="also time the plain loop on the code of this commit (a temporary git worktree)")
     ap.add_argument("--max-steps", type=int, default=30)
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="times the plain, Ray, Ray, plain sequence runs per level (1; --full: 2)")
     ap.add_argument("--big", type=int, default=None, help="tasks in the bigger memory run (150; --full: 1000)")
     ap.add_argument("--small", type=int, default=None, help="tasks in the smaller memory run (50; --full: 100)")
     ap.add_argument("--full", action="store_true")
@@ -356,6 +363,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args(argv)
     a.tasks = a.tasks or (24 if a.full else 12)
+    a.rounds = max(a.rounds, 2 if a.full else 1)
     a.big = a.big or (1000 if a.full else 150)
     a.small = a.small or (100 if a.full else 50)
     levels = [int(x) for x in str(a.concurrency).split(",") if x.strip()]
@@ -371,7 +379,7 @@ def main(argv: list[str] | None = None) -> int:
         tasks = _tasks(f"generated:{a.tasks}:3", info["port"])
         if not a.memory_only:
             for c in levels:
-                sps.append(speed(tasks, info, c, a.max_steps, a.warm, baseline))
+                sps.append(speed(tasks, info, c, a.max_steps, a.warm, baseline, a.rounds))
             import ray
 
             ray.shutdown()
