@@ -56,3 +56,27 @@ class Run:
 def target(ok: bool) -> str:
     """How a figure's target reads in RESULTS.md."""
     return "met" if ok else "**NOT met**"
+
+
+def busy_share(window_s: float = 0.5) -> float:
+    """The share of the machine's CPU time that went to work over the next `window_s` (Linux /proc/stat)."""
+    def read() -> tuple[int, int]:
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:]]
+        return sum(v) - v[3] - v[4], sum(v)
+    b0, t0 = read()
+    time.sleep(window_s)
+    b1, t1 = read()
+    return (b1 - b0) / max(1, t1 - t0)
+
+
+def at_rest(threshold: float = 0.25, max_s: float = 15.0) -> float:
+    """Wait until the machine is at rest (under `threshold` of its CPU busy for half a second), at most
+    `max_s`; returns the seconds waited. Why: what a run leaves behind (processes exiting, a Ray replacing
+    the workers of actors it killed) would otherwise land in the next run's timed window, and penalise
+    whichever kind of run comes next."""
+    start = time.monotonic()
+    while time.monotonic() - start < max_s:
+        if busy_share() < threshold:
+            break
+    return time.monotonic() - start

@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from bench._machine import Run, target
+from bench._machine import Run, at_rest, target
 from bench._results import command, write_section
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -261,14 +261,16 @@ def speed(tasks: list[Any], info: dict[str, Any], concurrency: int, max_steps: i
         write_task_file(task_file, tasks)
 
         def go(kind: str, ts: list[Any]) -> dict[str, Any]:
+            rest = at_rest()  # what the run before left behind lands in no run's timed window
             if kind == "plain":
                 r = plain_process(task_file, info, concurrency, max_steps)
             elif kind == "base":
                 r = plain_process(task_file, info, concurrency, max_steps, root=baseline.path)
             else:
                 r = ray_collect(ts, info, concurrency, max_steps, os.path.join(tmp, f"run{len(out['runs'])}"))
-            r["kind"] = kind
-            print(f"  {kind:5} {r['steps']} steps in {r['wall_s']:.1f}s = {r['steps_per_s']:.2f} steps/s", flush=True)
+            r["kind"], r["rest_s"] = kind, rest
+            print(f"  {kind:5} {r['steps']} steps in {r['wall_s']:.1f}s = {r['steps_per_s']:.2f} steps/s "
+                  f"(after {rest:.1f}s waiting for the machine to rest)", flush=True)
             return r
 
         out["warm"] = [go("plain", tasks), go("ray", tasks[:warm])]  # plain: every task, as timed
