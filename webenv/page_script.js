@@ -572,7 +572,7 @@
     point: (n, o) => {
       const e = W.__rw.target(n, !!o.pick);
       if (!e || typeof e === 'string') return e || 'gone';
-      const info = W.__rw.describe(e, o);
+      const info = o.info || o.focus ? W.__rw.describe(e, o) : null;  // a click or hover needs none
       const out = o.info ? {info} : {};
       if (o.focus && info.entry !== 'keys') return Object.assign(out, {why: 'not typed key by key'});
       return Object.assign(out, W.__rw.aim(e, !!o.focus));

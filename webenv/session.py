@@ -53,7 +53,6 @@ class Session:
         self._reader: dict[Any, PageReader] = {}
         self._pending_error: str | None = None
         self._new_page = asyncio.Event()
-        self.gate = gate
         self.routing = Routing(policy, gate, timeouts.step_s, self._watch.get)
         self.last_settle_s = 0.0  # how long the last element action waited for the page to settle (bench.env)
         context.on("page", self._on_page)
@@ -116,7 +115,7 @@ class Session:
         # the load's own short timers and frame callbacks run too (a page that redirects itself 10 ms after
         # load): the first observation is of the page they leave, whatever the machine's load
         ends_before = watch.nav_ends
-        _, leaving = await _after_action(self._reader[page], self.timeouts.settle_s)
+        _, leaving = await _after_action(page, self.timeouts.settle_s)
         if leaving:
             await watch.settle(self.timeouts.settle_s, leaving_since=ends_before)
 
@@ -280,8 +279,7 @@ class Session:
             raise ActionError(f"unsupported action {action!s}")
         n_pages = len(self.pages)
         settle_from = time.perf_counter()
-        opened, leaving = await _after_action(self._reader[page],
-                                              min(self.timeouts.settle_s, deadline - time.monotonic()))
+        opened, leaving = await _after_action(page, min(self.timeouts.settle_s, deadline - time.monotonic()))
         cap = max(0.0, min(self.timeouts.settle_s, deadline - time.monotonic()))
         if opened and len(self.pages) == n_pages:
             # the page opened a tab (window.open, a link to another window): wait for it to arrive, not a fixed time
@@ -313,7 +311,7 @@ _SETTLE_JS = """window.__rw ? window.__rw.settled() : new Promise(r => {
 })"""
 
 
-async def _after_action(reader: PageReader, wait_s: float) -> tuple[int, bool]:
+async def _after_action(page: Any, wait_s: float) -> tuple[int, bool]:
     """Let the work the action left for later run (frame callbacks, short timers: the page script
     knows which are pending), so navigations and requests it starts are seen by the watch before it
     waits for quiet. Returns how many window.open calls (and links to other windows) the page
@@ -321,12 +319,12 @@ async def _after_action(reader: PageReader, wait_s: float) -> tuple[int, bool]:
     form submission or link click went uncancelled, or the document was gone before it could
     answer). `wait_s`: how long a busy page may take to answer.
 
-    Asked through Playwright's page, not the reader's own CDP session: its answer then comes after the
+    Asked through Playwright's page, not the page reader's own CDP session (webenv.frames): its answer then comes after the
     page's events of the same moments, so a request the action started (a suggestion list's fetch on
     each keystroke) is in the watch before the watch is asked for quiet. Over the other session the
     answer could overtake that request's event, and the step end before the list arrived."""
     try:
-        n, leaving = await asyncio.wait_for(reader.page.evaluate(_SETTLE_JS), max(wait_s, 0.05))
+        n, leaving = await asyncio.wait_for(page.evaluate(_SETTLE_JS), max(wait_s, 0.05))
         return int(n or 0), bool(leaving)
     except PlaywrightError:  # the document went away under the call: a navigation is under way
         return 0, True
