@@ -10,6 +10,7 @@ import datetime as dt
 import os
 import shutil
 import subprocess
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -80,3 +81,24 @@ def at_rest(threshold: float = 0.25, max_s: float = 15.0) -> float:
         if busy_share() < threshold:
             break
     return time.monotonic() - start
+
+
+def communicate_sampling(proc: subprocess.Popen, sample, every_s: float,
+                         timeout_s: float = 3600) -> tuple[str | None, str | None]:
+    """`proc.communicate()`, with `sample()` called at once and then every `every_s` in a thread while the child
+    runs. Why: what a benchmark reads of a child's process tree (its memory, its descendants' CPU) exists only
+    while the child does."""
+    stop = threading.Event()
+
+    def loop() -> None:
+        sample()
+        while not stop.wait(every_s):
+            sample()
+
+    th = threading.Thread(target=loop, daemon=True)
+    th.start()
+    try:
+        return proc.communicate(timeout=timeout_s)
+    finally:
+        stop.set()
+        th.join()

@@ -23,12 +23,11 @@ import resource
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
-from bench._machine import Run
+from bench._machine import Run, communicate_sampling
 from bench._results import command, write_section
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -97,17 +96,7 @@ def episode_process(task_file: str, info: dict[str, Any], concurrency: int, max_
     proc = subprocess.Popen([sys.executable, "-c", code, task_file, json.dumps(info), out], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     seen: dict[int, tuple[str, float]] = {}
-    stop = threading.Event()
-
-    def sample() -> None:
-        while not stop.wait(0.25):
-            _sample(proc.pid, seen)
-
-    th = threading.Thread(target=sample, daemon=True)
-    th.start()
-    stdout, stderr = proc.communicate(timeout=3600)
-    stop.set()
-    th.join()
+    stdout, stderr = communicate_sampling(proc, lambda: _sample(proc.pid, seen), 0.25)
     if proc.returncode != 0:
         raise RuntimeError(f"episode process failed: {(stdout + stderr)[-2000:]}")
     report = json.loads(stdout.strip().splitlines()[-1])

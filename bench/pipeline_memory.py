@@ -13,10 +13,10 @@ import json
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
 from typing import Any
+
+from bench._machine import communicate_sampling
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -72,24 +72,16 @@ def peak_collect_pss(n: int, port_info: dict[str, Any], concurrency: int) -> dic
             "_child_collect(%d, json.loads(sys.argv[1]), %r, %d)\n") % (str(ROOT), n, out, concurrency)
     proc = subprocess.Popen([sys.executable, "-c", code, json.dumps(port_info)], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    peak, samples, at_peak = 0, [], {}
-    stop = threading.Event()
+    peak, at_peak = 0, {}
 
     def sample() -> None:
         nonlocal peak, at_peak
-        while not stop.is_set():
-            kinds: dict[str, int] = {}
-            v = tree_pss(proc.pid, kinds)
-            samples.append(v)
-            if v > peak:
-                peak, at_peak = v, kinds
-            time.sleep(0.5)
+        kinds: dict[str, int] = {}
+        v = tree_pss(proc.pid, kinds)
+        if v > peak:
+            peak, at_peak = v, kinds
 
-    th = threading.Thread(target=sample, daemon=True)
-    th.start()
-    log, _ = proc.communicate(timeout=3600)
-    stop.set()
-    th.join()
+    log, _ = communicate_sampling(proc, sample, 0.5)
     if proc.returncode != 0:
         raise RuntimeError(log[-2000:])
     summary = json.loads(log.strip().splitlines()[-1])
