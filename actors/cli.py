@@ -80,12 +80,13 @@ def register(app: typer.Typer) -> None:
         pools: Optional[int] = typer.Option(None, "--pools", help="browser-pool actors"),
         address: Optional[str] = typer.Option(None, "--address", help="Ray address (default: local Ray)"),
         sites: Optional[str] = typer.Option(None, "--sites", help="running offline sites, http://127.0.0.1:PORT"),
-        judge: Optional[str] = typer.Option(None, "--judge", help="streaming judges, e.g. rule,oracle; live: "
-                                            "rule,llm,vlm,webvoyager"),
+        judge: Optional[list[str]] = typer.Option(None, "--judge", help="streaming judges, comma-separated or "
+                                                  "repeated, e.g. rule,oracle; live: rule,llm,vlm,webvoyager"),
         judge_llm: Optional[str] = typer.Option(None, "--judge-llm", help="llm/vlm judges' model: teacher, "
                                                  "URL[,URL...], vllm:MODEL[;tp=N] or hf:PATH"),
         curate: bool = typer.Option(False, "--curate", help="curate examples while collecting (needs --judge)"),
-        agree: Optional[str] = typer.Option(None, "--agree", help="judges that must agree (default: all judges)"),
+        agree: Optional[list[str]] = typer.Option(None, "--agree", help="judges that must agree, comma-separated or "
+                                                  "repeated (default: all judges)"),
         limit: Optional[int] = typer.Option(None, "--limit", help="only the first N tasks"),
         today: Optional[str] = typer.Option(None, "--today", help="ISO date treated as today"),
         bot_rate: Optional[float] = typer.Option(None, "--bot-rate", help="bot-check rate of started sites"),
@@ -94,11 +95,12 @@ def register(app: typer.Typer) -> None:
         progress: Optional[str] = typer.Option(None, "--progress", help="auto | bar | lines | off"),
         live: bool = typer.Option(False, "--live", help="start URLs on the open web: no oracle, a safe proxy per "
                                   "browser pool, politeness on, judges compared with each other"),
-        live_resolve: Optional[str] = typer.Option(None, "--live-resolve", help="tests and private mirrors only: "
-                                                   "NAME=IP or NAME=IP:PORT, comma-separated (NAME=offline: the "
-                                                   "offline sites), resolved in the proxy"),
-        live_allow: Optional[str] = typer.Option(None, "--live-allow", help="more host patterns a live run may "
-                                                 "load, comma-separated (e.g. a site's CDN)"),
+        live_resolve: Optional[list[str]] = typer.Option(None, "--live-resolve", help="tests and private mirrors "
+                                                         "only: NAME=IP or NAME=IP:PORT, comma-separated or "
+                                                         "repeated (NAME=offline: the offline sites), resolved in "
+                                                         "the proxy"),
+        live_allow: Optional[list[str]] = typer.Option(None, "--live-allow", help="more host patterns a live run "
+                                                       "may load, comma-separated or repeated (e.g. a site's CDN)"),
         webvoyager_k: Optional[int] = typer.Option(None, "--webvoyager-k", help="screenshots the webvoyager judge "
                                                    "sees (15)"),
         reference_answers: Optional[str] = typer.Option(None, "--reference-answers", help="reference answers for "
@@ -115,9 +117,10 @@ def register(app: typer.Typer) -> None:
         overrides = dict(tasks=tasks, policy=policy, teacher=teacher, model=model,
                          episodes_per_task=episodes_per_task, max_steps=max_steps, screenshots=screenshots,
                          concurrency=concurrency, per_pool=per_pool, pools=pools, address=address, sites=sites,
-                         judges=judge, judge_llm=judge_llm, curate=curate or None, agree=agree, limit=limit,
-                         today=today, bot_rate=bot_rate, out=out, resume=resume or None, progress=progress,
-                         live=live or None, live_resolve=live_resolve, live_allow=live_allow)
+                         judges=judge or None, judge_llm=judge_llm, curate=curate or None, agree=agree or None,
+                         limit=limit, today=today, bot_rate=bot_rate, out=out, resume=resume or None,
+                         progress=progress, live=live or None, live_resolve=live_resolve or None,
+                         live_allow=live_allow or None)
         wv = {k: v for k, v in (("k", webvoyager_k), ("answers", reference_answers)) if v is not None}
         if wv:
             overrides["webvoyager_judge"] = wv
@@ -138,10 +141,12 @@ def register(app: typer.Typer) -> None:
         concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
         train: bool = typer.Option(True, "--train/--no-train", help="train and evaluate the student when available"),
         eval_tasks: int = typer.Option(4, "--eval-tasks", help="tasks the student is evaluated on"),
-        train_sites: str = typer.Option("all", "--train-sites", help="sites the training tasks are drawn on: "
-                                        "names, variants:SEED:N or all (the 20 hand-made), comma-separated"),
-        eval_sites: str = typer.Option("bookingarena-local", "--eval-sites", help="sites the student is tested "
-                                       "on: bookingarena-local (the 20 hand-made), names or variants:SEED:N"),
+        train_sites: list[str] = typer.Option(["all"], "--train-sites", help="sites the training tasks are drawn "
+                                              "on: names, variants:SEED:N or all (the 20 hand-made), "
+                                              "comma-separated or repeated"),
+        eval_sites: list[str] = typer.Option(["bookingarena-local"], "--eval-sites", help="sites the student is "
+                                             "tested on: bookingarena-local (the 20 hand-made), names or "
+                                             "variants:SEED:N, comma-separated or repeated"),
     ) -> None:
         """The whole loop on this machine: offline sites, local Ray, scripted teacher, judges, curation, student.
 
@@ -151,19 +156,22 @@ def register(app: typer.Typer) -> None:
         from actors.demo import run_demo
         from actors.runtime import quiet_env
         from actors.site_sets import parse_site_set
+        from rollwright.cli_lists import joined
 
-        for value in (train_sites, eval_sites):  # one clear line before Ray, Chromium or a model start
+        train_set, eval_set = joined(train_sites) or "", joined(eval_sites) or ""  # site sets are spec strings
+        for value in (train_set, eval_set):  # one clear line before Ray, Chromium or a model start
             _run_guarded(parse_site_set, value)
         quiet_env()
         _run_guarded(run_demo, out=out, n_tasks=tasks, concurrency=concurrency, train=train, eval_tasks=eval_tasks,
-                     train_sites=train_sites, eval_sites=eval_sites)
+                     train_sites=train_set, eval_sites=eval_set)
 
     @app.command("submit", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
     def submit(
         ctx: typer.Context,
         address: str = typer.Option("http://127.0.0.1:8265", "--address", help="Ray dashboard / Jobs API address"),
         working_dir: Path = typer.Option(Path("."), "--working-dir", help="uploaded as the job's working_dir"),
-        pip: Optional[str] = typer.Option(None, "--pip", help="extra pip packages for the job, comma-separated"),
+        pip: Optional[list[str]] = typer.Option(None, "--pip", help="extra pip packages for the job, "
+                                                "comma-separated or repeated"),
         wait: bool = typer.Option(True, "--wait/--no-wait", help="follow the job's logs until it ends"),
         timeout: float = typer.Option(3600, "--timeout", help="seconds to wait for the job"),
     ) -> None:
@@ -175,9 +183,10 @@ def register(app: typer.Typer) -> None:
         if not entry:
             _fail("give the command after --, e.g. rollwright submit -- rollwright collect ...")
         from cluster.jobs import submit_job
+        from rollwright.cli_lists import split_list
 
         result = _run_guarded(submit_job, address, entry, working_dir=str(working_dir),
-                              pip=[p for p in (pip or "").split(",") if p], wait=wait, timeout_s=timeout)
+                              pip=split_list(pip), wait=wait, timeout_s=timeout)
         typer.echo(f"job {result['job_id']}: {result['status']}")
         if wait and result["status"] != "SUCCEEDED":
             raise typer.Exit(code=1)

@@ -18,18 +18,21 @@ def register(app: typer.Typer) -> None:
         policy: str = typer.Option("student", "--policy", help="student (the only policy eval serves itself)"),
         base_model: str = typer.Option(..., "--base-model", help="base model directory"),
         adapter: Optional[str] = typer.Option(None, "--adapter", help="LoRA adapter directory (from rollwright train)"),
-        judge: str = typer.Option("oracle", "--judge", help="judges, comma-separated (rule, oracle, llm, vlm)"),
+        judge: list[str] = typer.Option(["oracle"], "--judge", help="judges, comma-separated or repeated (rule, "
+                                        "oracle, llm, vlm)"),
         out: str = typer.Option(..., "--out", help="eval run folder"),
         limit: Optional[int] = typer.Option(None, "--limit", help="only the first N tasks"),
         concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
         max_steps: int = typer.Option(30, "--max-steps", help="steps per episode"),
         address: Optional[str] = typer.Option(None, "--address", help="Ray address (default: local Ray)"),
         resume: bool = typer.Option(False, "--resume", help="continue an interrupted eval"),
-        eval_sites: Optional[str] = typer.Option(
+        eval_sites: Optional[list[str]] = typer.Option(
             None, "--eval-sites", help="test on these sites: names, variants:SEED:N or bookingarena-local, "
-                                       "comma-separated (filters --tasks; variants get tasks drawn for them)"),
-        train_sites: Optional[str] = typer.Option(
-            None, "--train-sites", help="the sites the student was trained on (marks eval sites seen/unseen)"),
+                                       "comma-separated or repeated (filters --tasks; variants get tasks drawn "
+                                       "for them)"),
+        train_sites: Optional[list[str]] = typer.Option(
+            None, "--train-sites", help="the sites the student was trained on (marks eval sites seen/unseen), "
+                                        "comma-separated or repeated"),
     ) -> None:
         """Evaluate the student: vLLM --enable-lora on GPUs when vllm is installed, else transformers serve (merged).
 
@@ -42,8 +45,12 @@ def register(app: typer.Typer) -> None:
             _fail("eval serves the student itself; collect other policies with `rollwright collect`")
         from actors.evaluate import run_eval
         from actors.report import format_stats, site_table
+        from rollwright.cli_lists import joined, split_list
 
-        judges = [j.strip() for j in judge.split(",") if j.strip()]
+        judges = split_list(judge)
+        if not judges:
+            _fail("--judge names no judge (rule, oracle, llm, vlm)")
+        eval_sites, train_sites = joined(eval_sites), joined(train_sites)  # run_eval takes site sets as spec strings
         if eval_sites or train_sites:  # a bad site set is one line, before anything starts
             from actors.site_sets import parse_site_set
 

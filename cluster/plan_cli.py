@@ -69,8 +69,8 @@ def register(app: typer.Typer) -> None:
         trajectories: int = typer.Option(..., "--trajectories", help="trajectories to collect"),
         gpus: int = typer.Option(..., "--gpus", help="GPUs for the LLM servers"),
         teacher_params: float = typer.Option(..., "--teacher-params", help="teacher size, e.g. 70e9"),
-        judge_params: Optional[str] = typer.Option(None, "--judge-params",
-                                                   help="llm judges' sizes, comma-separated, e.g. 70e9,27e9"),
+        judge_params: Optional[list[str]] = typer.Option(None, "--judge-params", help="llm judges' sizes, "
+                                                         "comma-separated or repeated, e.g. 70e9,27e9"),
         judge_on: str = typer.Option("every-step", "--judge-on", help="every-step (CSR per step) | last-step"),
         gpu: str = typer.Option("a100-40gb", "--gpu", help="a100-40gb | a100-80gb | l40s | h100-80gb | h200"),
         teacher_tp: Optional[int] = typer.Option(None, "--teacher-tp", help="GPUs per teacher server (default: "
@@ -101,15 +101,16 @@ def register(app: typer.Typer) -> None:
 
         from cluster.costs import load
         from cluster.plan import GPUS, Browsers, PlanInput, Serving, plan
+        from rollwright.cli_lists import split_list
 
         if gpu not in GPUS:
             _fail(f"unknown --gpu {gpu!r} (known: {', '.join(GPUS)})")
         if judge_on not in ("every-step", "last-step"):
             _fail("--judge-on must be every-step or last-step")
         try:
-            judges = [float(x) for x in (judge_params or "").split(",") if x.strip()]
+            judges = [float(x) for x in split_list(judge_params, unique=False)]  # two judges may share a size
         except ValueError:
-            _fail(f"--judge-params: not numbers: {judge_params!r}")
+            _fail(f"--judge-params: not numbers: {','.join(judge_params or [])!r}")
         try:
             c = load(costs)
         except (OSError, ValueError) as e:

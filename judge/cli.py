@@ -35,8 +35,8 @@ def register(app: typer.Typer) -> None:
     @app.command("judge")
     def judge(
         run: str = typer.Argument(..., help="run folder (local path or s3://...) with trajectories/"),
-        judge: list[str] = typer.Option(["rule"], "--judge", "-j", help="rule, oracle, llm, vlm, webvoyager; repeat "
-                                        "for several"),
+        judge: list[str] = typer.Option(["rule"], "--judge", "-j", help="rule, oracle, llm, vlm, webvoyager; "
+                                        "comma-separated or repeated for several"),
         llm_url: Optional[str] = typer.Option(None, help="OpenAI-compatible base URL for llm/vlm judges and --extract"),
         llm_model: Optional[str] = typer.Option(None, help="model name on that server"),
         inputs: Optional[str] = typer.Option(None, help="what llm/vlm judges see: tree+url (llm default), screenshot, "
@@ -60,13 +60,17 @@ def register(app: typer.Typer) -> None:
         from judge.errors import JudgeError
         from judge.runs import judge_run
         from judge.tables import print_tables
+        from rollwright.cli_lists import split_list
 
         if batch < 1 or concurrency < 1 or retries < 0 or webvoyager_k < 1:
             _fail("--batch, --concurrency and --webvoyager-k must be >= 1, --retries >= 0")
+        judges = split_list(judge)
+        if not judges:
+            _fail("--judge names no judge (rule, oracle, llm, vlm, webvoyager)")
         p, tick = _progress(_count(run), "judging")
         try:
             with p:
-                summary = asyncio.run(judge_run(run, judge, llm_url=llm_url, llm_model=llm_model, inputs=inputs,
+                summary = asyncio.run(judge_run(run, judges, llm_url=llm_url, llm_model=llm_model, inputs=inputs,
                                                 extract=extract, batch=batch, concurrency=concurrency,
                                                 retries=retries, progress=tick,
                                                 webvoyager={"k": webvoyager_k, "answers": reference_answers}))
@@ -84,8 +88,9 @@ def register(app: typer.Typer) -> None:
     @app.command("curate")
     def curate(
         run: str = typer.Argument(..., help="run folder with trajectories/ and verdicts/"),
-        agree: Optional[str] = typer.Option(None, help="judges that must agree, comma-separated (e.g. rule,llm); "
-                                            "default: every judge in the run except the oracle"),
+        agree: Optional[list[str]] = typer.Option(None, help="judges that must agree, comma-separated or repeated "
+                                                  "(e.g. rule,llm); default: every judge in the run except the "
+                                                  "oracle"),
         dataset: str = typer.Option("partial", help="partial (curated prefixes), success (successes only), all"),
         relabel: str = typer.Option("template", help="hindsight relabeller: template (offline default) or llm"),
         llm_url: Optional[str] = typer.Option(None, help="server for --relabel llm"),
@@ -97,8 +102,9 @@ def register(app: typer.Typer) -> None:
         """
         from judge.errors import JudgeError
         from judge.runs import curate_run
+        from rollwright.cli_lists import split_list
 
-        chosen = [a.strip() for a in agree.split(",") if a.strip()] if agree else None
+        chosen = split_list(agree) or None
         p, tick = _progress(_count(run), "curating")
         try:
             with p:

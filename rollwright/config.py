@@ -17,6 +17,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from rollwright.cli_lists import split_list
+
 
 class ConfigError(ValueError):
     """A config file or flag is wrong; the message names the key and says why."""
@@ -151,9 +153,9 @@ class CollectConfig(_Model):
     @field_validator("live_resolve", mode="before")
     @classmethod
     def _pairs(cls, v: Any) -> Any:
-        if isinstance(v, str):  # the flag's form: NAME=ADDR[,NAME=ADDR...]
+        if isinstance(v, (str, list, tuple)):  # the flag's form: NAME=ADDR[,NAME=ADDR...], maybe repeated
             out = {}
-            for item in (x.strip() for x in v.split(",") if x.strip()):
+            for item in split_list(v):
                 name, sep, addr = item.partition("=")
                 if not sep or not name.strip() or not addr.strip():
                     raise ValueError(f"write NAME=IP[:PORT] (or NAME=offline), not {item!r}")
@@ -164,8 +166,9 @@ class CollectConfig(_Model):
     @field_validator("judges", "agree", "live_allow", mode="before")
     @classmethod
     def _split(cls, v: Any) -> Any:
-        if isinstance(v, str):
-            return [x.strip() for x in v.split(",") if x.strip()]
+        # a flag repeated, a comma string, or a YAML list: one list of names, first of each kept
+        if isinstance(v, str) or (isinstance(v, (list, tuple)) and all(isinstance(x, str) for x in v)):
+            return split_list(v)
         return v
 
     @field_validator("judges")

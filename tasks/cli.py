@@ -111,7 +111,8 @@ def register(app: typer.Typer) -> None:
     @sub.command("generate")
     def generate_(n: int = typer.Option(1000, "--n", help="number of tasks"),
                   seed: int = typer.Option(0, help="random seed (same seed, same tasks)"),
-                  sites: str = typer.Option("all", help="'all', site names and variants:SEED:N, separated by commas"),
+                  sites: list[str] = typer.Option(["all"], help="'all', site names and variants:SEED:N, "
+                                                  "comma-separated or repeated"),
                   out: Path = typer.Option(..., help="JSONL file to write"),
                   today: str = typer.Option(None, help="YYYY-MM-DD (default: today)"),
                   port: int = typer.Option(8700, help="offline sites port"),
@@ -121,14 +122,15 @@ def register(app: typer.Typer) -> None:
                   variant_seed: int = typer.Option(0, "--variant-seed", help="seed of the generated sites")) -> None:
         """Generate training tasks for the offline web, with ground-truth constraints.
 
-        --sites takes 'all', site names and variants:SEED:N, separated by commas; --variants N --variant-seed S
-        adds N generated sites to them.
+        --sites takes 'all', site names and variants:SEED:N, comma-separated or repeated; --variants N
+        --variant-seed S adds N generated sites to them.
 
         Example: rollwright tasks generate --sites all --n 10000 --seed 1 --out train_tasks.jsonl
         Example: rollwright tasks generate --n 2000 --variants 50 --variant-seed 7 --out variant_tasks.jsonl
         """
         from rich.progress import Progress
 
+        from rollwright.cli_lists import split_list
         from tasks.files import write_task_file
         from tasks.generator import generate
 
@@ -138,7 +140,7 @@ def register(app: typer.Typer) -> None:
         try:
             with Progress(transient=True) as bar:
                 job = bar.add_task("drawing tasks", total=n)
-                tasks = generate(n, seed=seed, today=_date(today), sites=sites, port=port,
+                tasks = generate(n, seed=seed, today=_date(today), sites=split_list(sites), port=port,
                                  infeasible_rate=infeasible_rate, progress=lambda k: bar.advance(job, k),
                                  variants=variants, variant_seed=variant_seed)
         except TaskError as e:

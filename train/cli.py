@@ -36,7 +36,8 @@ def register(app: typer.Typer) -> None:
         lora_r: int = typer.Option(16, "--lora-r"),
         lora_alpha: int = typer.Option(32, "--lora-alpha"),
         lora_dropout: float = typer.Option(0.05, "--lora-dropout"),
-        lora_modules: str = typer.Option("q_proj,v_proj", "--lora-modules", help="comma-separated module names"),
+        lora_modules: list[str] = typer.Option(["q_proj,v_proj"], "--lora-modules", help="module names, "
+                                               "comma-separated or repeated"),
         strategy: str = typer.Option("ddp", "--strategy", help="ddp | fsdp"),
         checkpoint_every: int = typer.Option(50, "--checkpoint-every", help="steps between checkpoints"),
         resume: bool = typer.Option(False, "--resume", help="continue from the last checkpoint of a run to --out"),
@@ -53,6 +54,7 @@ def register(app: typer.Typer) -> None:
             _fail(f"--strategy must be ddp or fsdp, not {strategy!r}")
         from pydantic import ValidationError
 
+        from rollwright.cli_lists import split_list
         from train.config import TrainConfig
         from train.errors import TrainError
         from train.job import run_training
@@ -63,7 +65,7 @@ def register(app: typer.Typer) -> None:
                 cpus_per_worker=cpus_per_worker, dataset=dataset, full_finetune=full_finetune, epochs=epochs,
                 max_steps=max_steps, lr=lr, global_batch=global_batch, micro_batch=micro_batch, max_len=max_len,
                 lora_r=lora_r, lora_alpha=lora_alpha, lora_dropout=lora_dropout,
-                lora_modules=[m.strip() for m in lora_modules.split(",") if m.strip()], strategy=strategy,
+                lora_modules=split_list(lora_modules), strategy=strategy,
                 checkpoint_every=checkpoint_every, resume=resume, merge=merge, seed=seed,
             )
             if not Path(run).exists() and "://" not in run:
