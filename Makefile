@@ -41,9 +41,10 @@ chromium:
 	  (apt-get install -y -q chromium-headless-shell >/dev/null 2>&1 || (apt-get update -q >/dev/null 2>&1 && apt-get install -y -q chromium-headless-shell >/dev/null 2>&1)) \
 	  || echo "setup: no headless shell; full Chromium runs headless"; fi
 
-# the docs first: a broken link, a missing page or a reference that no longer builds fails in seconds
+# the docs first: a broken link, a missing page or a reference that no longer builds fails in seconds,
+# and the warning that failed it is printed (no --quiet: it hid them)
 test: setup
-	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet --site-dir $(VENV)/docs-site
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir $(VENV)/docs-site
 	$(BIN)/python -m pytest -q --durations=30
 
 demo: setup

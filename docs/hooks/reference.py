@@ -36,8 +36,15 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
 
 # ---------------------------------------------------------------- CLI
 
+def _literal(text: str) -> str:
+    """Help texts are plain words, not Markdown: `URL[,URL...][;model=NAME]` must stay brackets, not be read as
+    a reference-style link (mkdocs_autorefs fails the strict build on such a target). Code spans keep theirs."""
+    parts = text.split("`")
+    return "`".join(p if i % 2 else p.replace("[", "\\[").replace("]", "\\]") for i, p in enumerate(parts))
+
+
 def _cell(text: Any) -> str:
-    return " ".join(str(text).split()).replace("|", "\\|") if text not in (None, "") else ""
+    return _literal(" ".join(str(text).split()).replace("|", "\\|")) if text not in (None, "") else ""
 
 
 def _split_help(help_text: str) -> tuple[str, list[str]]:
@@ -94,7 +101,7 @@ def cli_reference() -> str:
     for path, cmd, sub in _commands(root, ctx, ["rollwright"]):
         title = " ".join(path)
         prose, examples = _split_help(cmd.help or "")
-        out += [f"## `{title}`", "", prose, ""]
+        out += [f"## `{title}`", "", _literal(prose), ""]
         if hasattr(cmd, "list_commands"):
             names = [n for n in cmd.list_commands(sub) if not getattr(cmd.get_command(sub, n), "hidden", False)]
             out += ["Commands: " + ", ".join(f"[`{n}`](#{_anchor(title + ' ' + n)})" for n in names), ""]
@@ -159,7 +166,7 @@ def config_reference() -> str:
     while todo:
         prefix, model, title = todo.pop(0)
         rows, nested = _section(model, prefix)
-        doc = " ".join((model.__doc__ or "").split()) if model.__doc__ and "BaseModel" not in model.__doc__ else ""
+        doc = _cell(model.__doc__) if model.__doc__ and "BaseModel" not in model.__doc__ else ""
         out += [f"## `{title}`", "", doc, "", "| key | type | default | meaning |", "|---|---|---|---|", *rows, ""]
         todo += [(p, m, p.rstrip(".")) for p, m in nested]
     return "\n".join(out)
