@@ -13,6 +13,7 @@ text, model output). Modules, one job each:
     html        the Jinja2 environment (autoescape), the CSP, JSON embedded as inert data
     trajectory  one trajectory's page (steps, screenshots, verdicts)
     viewer      the trajectory list: static pages plus the filtering page
+    student     the student-evaluation section (an eval run's, or the one a demo holds in RUN/eval)
     build       the whole report, written under RUN/report/
     serve       the report over HTTP on 127.0.0.1
     experiments the paper's experiments as commands

@@ -2,7 +2,8 @@
 
 Layout of the folder (everything relative, so it opens from disk or any server):
 
-    index.html            summary, per-judge, per-site/difficulty/constraint tables, confusion, plots
+    index.html            summary, per-judge, per-site/difficulty/constraint tables, confusion, plots; for a
+                          run of the student (or a demo holding one in RUN/eval) the student's section
     viewer.html           the trajectory list with filters (our viewer.js, data as inert JSON)
     list/page-NNNN.html   the same list in static pages of 100
     traj/<id>.html        one page per trajectory; traj/<id>/ its screenshots and CSR curve
@@ -22,7 +23,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any
 
-from report import plots, tables
+from report import plots, student, tables
 from report.figures import Figures, TrajFigures
 from report.html import copy_static, file_name, render, write
 from report.load import LightTraj, VerdictSpill, kept_prefixes, light_rows, shard_records
@@ -42,6 +43,7 @@ class Report:
     counts: dict[str, Any]
     judged: dict[str, Any]
     wall_s: float
+    student: dict[str, Any] | None = None
 
 
 def _local_out(run: str, out: str | None) -> str:
@@ -61,8 +63,11 @@ def experiment_links(out_dir: str) -> list[tuple[str, str]]:
 
 
 def build_report(run: str, out: str | None = None, usd_per_mtok: float | None = None,
-                 pages: bool = True) -> Report:
-    """Reads RUN shard by shard and writes the report; `pages=False` computes the figures only."""
+                 pages: bool = True, nested: bool = True) -> Report:
+    """Reads RUN shard by shard and writes the report; `pages=False` computes the figures only. A run with no
+    student episodes of its own but an eval run inside (the demo's RUN/eval) gets that run's report built
+    first and its student section shown, so the demo's one page answers how its student did; `nested=False`
+    stops there (one level only)."""
     t0 = time.monotonic()
     if "://" not in run and not os.path.isdir(run):
         raise FileNotFoundError(f"no run folder at {run}")
@@ -97,6 +102,12 @@ def build_report(run: str, out: str | None = None, usd_per_mtok: float | None = 
     judged = figs.judged()
     counts = figs.counts()
     summary = store.summary()
+    stu = student.figures(lights, {tid: f.final_csr for tid, f in per_traj.items()}, summary,
+                          lambda tid: f"traj/{file_name(tid)}.html")
+    child = student.eval_child(run, summary) if stu is None and nested else None
+    if child:
+        sub = build_report(child, usd_per_mtok=usd_per_mtok, pages=pages, nested=False)
+        stu = student.moved(sub.student, child, sub.dir, out_dir) if sub.student else None
     if store.shards("verdicts") and "oracle" not in judged.get("judges", {}) and len(judged.get("judges", {})) > 1:
         from judge.crossjudge import agreement
 
@@ -109,12 +120,12 @@ def build_report(run: str, out: str | None = None, usd_per_mtok: float | None = 
                         _kept_last(kept.get(lt.traj_id, {}))) for lt in lights]
         copy_static(out_dir)
         write_lists(out_dir, rows, judges, label)
-        _write_index(out_dir, figs, judged, counts, summary, usd_per_mtok, label)
+        _write_index(out_dir, figs, judged, counts, summary, usd_per_mtok, label, stu)
     wall = time.monotonic() - t0
-    store.update_summary("report", {**counts, "judged": judged, "index": index if pages else None,
+    store.update_summary("report", {**counts, "judged": judged, "student": stu, "index": index if pages else None,
                                     "written": dt.datetime.now().isoformat(timespec="seconds"),
                                     "wall_s": round(wall, 2)})
-    return Report(out_dir, index, viewer, counts, judged, wall)
+    return Report(out_dir, index, viewer, counts, judged, wall, stu)
 
 
 def _trained_on(summary: dict[str, Any]) -> set[str] | None:
@@ -129,7 +140,8 @@ def _kept_last(kept: dict[str, Any]) -> int:
 
 
 def _write_index(out_dir: str, figs: Figures, judged: dict[str, Any], counts: dict[str, Any],
-                 summary: dict[str, Any], usd_per_mtok: float | None, label: str) -> None:
+                 summary: dict[str, Any], usd_per_mtok: float | None, label: str,
+                 stu: dict[str, Any] | None = None) -> None:
     pdir = os.path.join(out_dir, "plots")
     os.makedirs(pdir, exist_ok=True)
     names = tables.judge_names(judged)
@@ -143,7 +155,7 @@ def _write_index(out_dir: str, figs: Figures, judged: dict[str, Any], counts: di
         "index.html.j2", title="rollwright report", root="", run_label=label, counts=counts,
         written=dt.datetime.now().strftime("%Y-%m-%d %H:%M"),
         summary=tables.summary_table(counts, judged, summary, usd_per_mtok), judges=tables.judges_table(judged),
-        plots=made,
+        plots=made, student=student.tables(stu) if stu else [],
         breakdowns=[tables.breakdown_table(judged, "by_site", "site", trained_on=_trained_on(summary)),
                     tables.breakdown_table(judged, "by_difficulty", "difficulty", DIFFICULTIES),
                     tables.constraint_table(judged)],

@@ -34,7 +34,7 @@ from rollwright.schema import Trajectory, Verdict, from_rows
 from rollwright.store import RunStore
 
 _LIGHT = ["traj_id", "task", "policy", "status", "end_reason", "error", "answer", "curation_error",
-          "steps.list.element.t", "steps.list.element.llm_tokens"]
+          "steps.list.element.t", "steps.list.element.llm_tokens", "steps.list.element.parse_error"]
 _VERDICT_COLS = ["traj_id", "judge", "t", "constraints", "csr", "status", "error"]
 
 
@@ -56,6 +56,7 @@ class LightTraj:
     n_steps: int
     tokens: int
     final_t: int | None
+    parse_errors: int = 0  # steps whose model reply did not parse (the student section names them)
 
 
 @dataclass
@@ -88,7 +89,8 @@ def light_rows(store: RunStore) -> Iterator[LightTraj]:
                 status=r["status"] or "", end_reason=r["end_reason"] or "", error=r["error"],
                 curation_error=r["curation_error"], n_steps=len(steps),
                 tokens=sum(int(s.get("llm_tokens") or 0) for s in steps),
-                final_t=steps[-1]["t"] if steps else None)
+                final_t=steps[-1]["t"] if steps else None,
+                parse_errors=sum(1 for s in steps if s.get("parse_error")))
 
 
 def kept_prefixes(store: RunStore) -> dict[str, dict[str, KeptPrefix]]:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
+import pytest
+
 from report.html import file_name
 from tests.report.conftest import XSS, XSS_AT, XSS_INTENT, XSS_PAGE, XSS_REASONING
 
@@ -47,5 +49,43 @@ def test_every_page_sets_a_strict_csp_and_script_only_where_ours(report_run):
         text = path.read_text()
         assert "content=\"default-src 'none'; img-src 'self'; style-src 'self';" in html.unescape(text), path
         assert "<script>" not in text and "<img src=x" not in text and "<svg onload" not in text, path
+        for payload in XSS.values():
+            assert payload not in text, (path, payload)
+
+
+@pytest.fixture(scope="module")
+def hostile_demo(tmp_path_factory):
+    """A demo's run whose eval holds a student episode with hostile task text, site name and end reason."""
+    from report.build import build_report
+    from tests.report.evalrun import write_demo_run
+
+    run = tmp_path_factory.mktemp("hostile") / "demo"
+    write_demo_run(str(run), hostile={"intent": XSS_INTENT, "site": XSS["attr"], "end": XSS["img"]})
+    return build_report(str(run))
+
+
+async def test_the_student_section_renders_hostile_text_as_text(hostile_demo, page, tmp_path):
+    rep = hostile_demo
+    indexes = [Path(rep.index), Path(rep.dir).parent / "eval" / "report" / "index.html"]
+    for index in indexes:
+        text = index.read_text()
+        for payload in XSS.values():
+            assert payload not in text, (index, payload)
+        p = page.page
+        await p.goto(index.as_uri())
+        await p.screenshot(path=str(tmp_path / f"xss-student-{index.parent.parent.name}.png"), full_page=True)
+        row = p.locator("[id='student-episodes'] tbody tr", has_text="Find a hotel")
+        cells = [await c.text_content() for c in await row.locator("td").all()]
+        assert cells[1:3] == [XSS_INTENT, XSS["attr"]] and cells[4] == XSS["img"]
+        assert await p.locator("[id='student-ends'] td", has_text="onerror").count() == 1
+        assert await p.locator("[id='student-by-site'] td", has_text="svg onload").count() == 1
+        assert await p.evaluate("document.scripts.length") == 0
+        assert await p.locator("img[src='x'], svg[onload], [onerror]").count() == 0
+    assert page.dialogs == [] and page.errors == [], (page.dialogs, page.errors)
+    pages = list(Path(rep.dir).parent.rglob("*.html"))  # the demo's report and its eval run's, every page
+    assert len(pages) > 15
+    for path in pages:
+        text = path.read_text()
+        assert "content=\"default-src 'none'; img-src 'self'; style-src 'self';" in html.unescape(text), path
         for payload in XSS.values():
             assert payload not in text, (path, payload)
