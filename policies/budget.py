@@ -6,8 +6,15 @@ another sees text it never saw in training. `train/` imports `fit_tree`.
 What an agent most needs, in the order kept when something must go:
 1. what is in front of it now: dialogs, alerts, focused or expanded elements
    and the options of an open list (a cookie banner, an autocomplete);
-2. every element it can act on (they carry the ids actions take), headings;
-3. plain text (prices, dates, descriptions), in page order.
+2. with a `query` (the task's text): the form's fields, and the elements
+   whose text shares a word with the task (the hotel it names, the filter it
+   asks for, the search button);
+3. every other element it can act on (they carry the ids actions take), headings;
+4. with a query: plain text that shares a word with the task;
+5. plain text (prices, dates, descriptions), in page order.
+Without a query, tiers 2 and 4 are empty and the cut is what it always was.
+The query only ranks lines by what a person reads in the task and on the
+page; it knows nothing of any site.
 Whole lines are kept, in page order; a very long line (a page of text in one
 node) is clipped rather than dropped. Where lines were dropped a visible
 marker says how many, and cutting an already cut tree again merges its
@@ -50,6 +57,55 @@ def line_tier(line: str) -> int:
     return 1 if role in _INTERACTIVE else 2
 
 
+_FIELDS = {"textbox", "searchbox", "combobox", "spinbutton", "listbox", "select", "slider"}
+_WORD = re.compile(r"[^\W_]{3,}|\d+", re.UNICODE)
+_STOPWORDS = frozenset("""the and for with from that this than then into onto over under find book look search
+show give what which where when who whose are was were has have had its his her their our your you one two any
+all each per via not but only also about near more less most least please site page using within between""".split())
+
+
+def query_words(text: str) -> frozenset[str]:
+    """The words of a task worth finding on a page (lower case, no stop words, numbers kept)."""
+    return frozenset(w for w in (m.group(0).lower() for m in _WORD.finditer(text or "")) if w not in _STOPWORDS)
+
+
+# what moves a form or a list on, on any site: a person looks for these whatever the task says
+_STEERING = re.compile(r"^\s*\[[^\]]+\] \[(?:button|link)\] \[(?:next|previous|prev|search|continue|apply|done|"
+                       r"select|book|reserve|show|see|view|find|update|confirm|go|accept|close|dismiss|no thanks|got it|ok)\b", re.I)
+
+
+def _name(line: str, m: re.Match | None) -> str:
+    """The element's name (its first bracket after the role), without the properties."""
+    rest = line[m.end():] if m else line
+    end = rest.find("] [")
+    return rest[: end if end >= 0 else len(rest)]
+
+
+def _url_hits(line: str, words: frozenset[str]) -> int:
+    at = line.find("url: ")
+    return len({w.lower() for w in _WORD.findall(line[at:])} & words) if at >= 0 else 0
+
+
+def ranked_tier(line: str, words: frozenset[str]) -> float:
+    """The five-tier rank of the module docstring: 0 urgent, 1 field, steering control or element whose
+    name shares words with the task (two, or all of a short name), 2 other element, 3 task-named text,
+    4 other text. With no words, 0, 2 and 4 only."""
+    base = line_tier(line)
+    if base == 0:
+        return 0
+    if words:
+        m = _ROLE.match(line)
+        if base == 1 and m and (m.group(1) in _FIELDS or _STEERING.match(line)):
+            return 1
+        name = [w.lower() for w in _WORD.findall(_name(line, m))]
+        hits = len({w for w in name if w in words})
+        if hits >= 3 or (hits and hits == len(set(name))):
+            return 1 if base == 1 else 3
+        if base == 1 and (hits == 2 or (m and m.group(1) == "link" and _url_hits(line, words) >= 2)):
+            return 1.5  # two words, or a link whose target carries the task's words (a listing of its search)
+    return 2 if base == 1 else 4
+
+
 def _clip(line: str, limit: int, count: Counter) -> str:
     """The head of `line` that costs about `limit` tokens, marked as clipped."""
     lo, hi = 0, len(line)
@@ -62,9 +118,11 @@ def _clip(line: str, limit: int, count: Counter) -> str:
     return line[:lo] + CLIP_MARK
 
 
-def fit_tree(tree: str, budget_tokens: int, count: Counter | None = None) -> str:
-    """Return `tree` unchanged if it fits, else a cut of it that fits `budget_tokens`."""
+def fit_tree(tree: str, budget_tokens: int, count: Counter | None = None, query: str | None = None) -> str:
+    """Return `tree` unchanged if it fits, else a cut of it that fits `budget_tokens` (`query`: the task's
+    text, which ranks the lines that share its words first; see the module docstring)."""
     count = count or char_counter()
+    words = query_words(query) if query else frozenset()
     if count(tree) <= budget_tokens:
         return tree
     # items: tree lines, and the marker lines of an earlier cut as fixed gaps (weight = lines they stand for)
@@ -78,7 +136,7 @@ def fit_tree(tree: str, budget_tokens: int, count: Counter | None = None) -> str
     items = [_clip(ln, long_line, count) if w > 0 and line_tier(ln) and count(ln) > long_line else ln
              for ln, w in zip(items, weight)]
     costs = [count(ln) + 1 if w > 0 else 0 for ln, w in zip(items, weight)]
-    tiers = [line_tier(ln) if w > 0 else 9 for ln, w in zip(items, weight)]
+    tiers = [ranked_tier(ln, words) if w > 0 else 9 for ln, w in zip(items, weight)]
     marker = count(TRUNCATION_MARKER.format(n=sum(abs(w) for w in weight))) + 1
     room = budget_tokens
     text = TRUNCATION_MARKER.format(n=sum(abs(w) for w in weight))
@@ -97,7 +155,7 @@ def _select(costs: list[int], tiers: list[int], marker: int, room: int) -> list[
     n = len(costs)
     keep = [False] * n
     room -= marker  # all cut: one gap
-    for tier in (0, 1, 2, 1, 2):  # the second rounds fill gaps that keeping a line now closes for free
+    for tier in (0, 1, 1.5, 2, 3, 4, 1, 1.5, 2, 3, 4):  # the second rounds fill gaps that keeping a line now closes for free
         for i in range(n):
             if keep[i] or tiers[i] != tier:
                 continue

@@ -6,6 +6,12 @@ when given, characters otherwise), routing through a ServerPool with the
 episode's trajectory id as stickiness key, one retry with half the tree when
 the server still says the context is exceeded, and parse errors turned into
 data on the Decision.
+
+A reply that did not parse is not asked for again the same way: under greedy
+decoding the same prompt on an unchanged page gives the same words, so the
+step after a parse error samples (`retry_temperature`, a seed of its own per
+step). A real small model's first greedy reply repeated three times cost a
+step each and could not help.
 """
 
 from __future__ import annotations
@@ -23,16 +29,22 @@ from rollwright.schema import Step, Task
 MIN_TREE_TOKENS = 256
 
 
-def make_counter(tokenizer: Any = None) -> Counter:
-    """A token counter from a tokenizer object, a tokenizer directory/name (loaded offline), or None (chars)."""
-    if tokenizer is None:
-        return char_counter()
+def load_tokenizer(tokenizer: Any = None) -> Any:
+    """A tokenizer object from an object, a directory, a fetched model's name (loaded offline), or None."""
     if isinstance(tokenizer, str) or hasattr(tokenizer, "__fspath__"):
         from transformers import AutoTokenizer  # heavy: only when a path is given
 
-        tokenizer = AutoTokenizer.from_pretrained(str(tokenizer))
+        from rollwright.models import resolve_model
+
+        tokenizer = AutoTokenizer.from_pretrained(resolve_model(str(tokenizer)))
         tokenizer.model_max_length = 10**9  # we count long texts on purpose; no "sequence too long" warning
-    return tokenizer_counter(tokenizer)
+    return tokenizer
+
+
+def make_counter(tokenizer: Any = None) -> Counter:
+    """A token counter from a tokenizer object, a tokenizer directory/name (loaded offline), or None (chars)."""
+    tokenizer = load_tokenizer(tokenizer)
+    return char_counter() if tokenizer is None else tokenizer_counter(tokenizer)
 
 
 class ChatPolicy:
@@ -42,7 +54,8 @@ class ChatPolicy:
 
     def __init__(self, llm: ChatClient | ServerPool, *, name: str | None = None, context_tokens: int = 8192,
                  max_tokens: int = 512, temperature: float = 0.0, top_p: float = 1.0, seed: int | None = None,
-                 stop: list[str] | None = None, tokenizer: Any = None, tree_budget_tokens: int | None = None):
+                 stop: list[str] | None = None, tokenizer: Any = None, tree_budget_tokens: int | None = None,
+                 retry_temperature: float = 0.7):
         self.llm = llm
         self.name = name or f"{self.kind}:{llm.model}"
         self.context_tokens, self.max_tokens = context_tokens, max_tokens
@@ -50,7 +63,9 @@ class ChatPolicy:
         if stop:
             self.sampling["stop"] = stop
         self.seed = seed
-        self.count = make_counter(tokenizer)
+        self.retry_temperature = retry_temperature
+        self.tokenizer = load_tokenizer(tokenizer)
+        self.count = make_counter(self.tokenizer)
         self.tree_budget_tokens = tree_budget_tokens
         self._system_counts: dict[str, int] = {}
 
@@ -93,13 +108,15 @@ class ChatPolicy:
     async def act(self, task: Task, observation: Any, history: list[Step]) -> Decision:
         plan = self.plan(task, observation, history)
         budget, variant = plan[0]
+        retry = bool(history) and history[-1].parse_error is not None and not history[-1].action
         try:
-            result = await self._ask(task, self.messages(task, observation, history, budget, **variant))
+            result = await self._ask(task, self.messages(task, observation, history, budget, **variant), retry)
         except ContextExceeded:  # our count was off (characters, or another tokenizer): once more, leaner
             if len(plan) == 1 and budget <= MIN_TREE_TOKENS:
                 raise
             variant = plan[1][1] if len(plan) > 1 else variant
-            result = await self._ask(task, self.messages(task, observation, history, max(64, budget // 2), **variant))
+            result = await self._ask(task, self.messages(task, observation, history, max(64, budget // 2), **variant),
+                                     retry)
         tokens = result.prompt_tokens + result.completion_tokens
         try:
             parsed = parse_reply(result.text)
@@ -109,13 +126,17 @@ class ChatPolicy:
         return Decision(reasoning=parsed.reasoning, action=parsed.action_text, llm_tokens=tokens,
                         latency_ms=result.latency_ms, raw=result.text)
 
-    async def _ask(self, task: Task, messages: list[dict]) -> ChatResult:
+    async def _ask(self, task: Task, messages: list[dict], retry: bool = False) -> ChatResult:
         ctx = current_episode.get()
         sampling = dict(self.sampling)
         if self.seed is not None:
             sampling["seed"] = self.seed
         elif ctx is not None:
             sampling["seed"] = ctx.seed * 1000 + ctx.t
+        if retry and sampling["temperature"] < self.retry_temperature:  # the greedy reply did not parse: sample
+            sampling["temperature"] = self.retry_temperature
+            sampling["top_p"] = min(sampling["top_p"], 0.95)
+            sampling["seed"] = sampling.get("seed", 0) + 7919 * (ctx.t + 1 if ctx else 1)
         if isinstance(self.llm, ServerPool):
             return await self.llm.chat(ctx.traj_id if ctx else task.task_id, messages, **sampling)
         return await self.llm.chat(messages, **sampling)

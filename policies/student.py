@@ -1,11 +1,19 @@
 """The distilled student: the fine-tuning prompt (policies.student_prompt) on any OpenAI-compatible server.
 
-    student = StudentPolicy(ChatClient(url, model="student"), tokenizer="/path/to/base", tree_budget_tokens=3000)
+    student = StudentPolicy(ChatClient(url, model="student"), tokenizer="smollm2-135m", prompt_tokens=896,
+                            max_tokens=72, stop=["```\\n", "``` "])
 
 What the student sees is exactly what train/ built its examples from: task,
-previous actions, URL and the tree cut by the same `fit_tree` with the same
-budget and counter. So the default tree budget is student_prompt's (3000),
-not one derived from the context; pass the value training used.
+previous actions, URL and the tree, first cut as the curator cut it (the
+example's own prompt), then fit to `prompt_tokens` by `PromptFit`, the same
+object the training encoder uses, counted by the base model's tokenizer on
+the chat-template text. `rollwright train` writes the prompt_tokens and the
+reply budget it used beside the adapter (rollwright-student.json) and eval
+passes them here, so the served prompt is the trained one, string for string.
+
+Without `prompt_tokens` the budget comes from the model: its context, less
+the reply and a margin, counted with its tokenizer when one is given and by
+characters otherwise.
 """
 
 from __future__ import annotations
@@ -14,17 +22,24 @@ from typing import Any
 
 from policies.base import previous
 from policies.chat_policy import ChatPolicy
-from policies.student_prompt import student_messages
+from policies.student_prompt import STUDENT_SYSTEM, PromptFit, student_user_text
 from rollwright.schema import Step, Task
 
 
 class StudentPolicy(ChatPolicy):
     kind = "student"
 
-    def __init__(self, llm, *, tree_budget_tokens: int | None = 3000, **kwargs: Any):
-        super().__init__(llm, tree_budget_tokens=tree_budget_tokens, **kwargs)
+    def __init__(self, llm, *, prompt_tokens: int | None = None, **kwargs: Any):
+        kwargs.pop("tree_budget_tokens", None)  # the fit below sets the tree's share; a fixed budget cannot match it
+        super().__init__(llm, **kwargs)
+        if prompt_tokens is None:
+            prompt_tokens = self.context_tokens - self.max_tokens - (32 + self.context_tokens // 50)
+        self.prompt_tokens = prompt_tokens
+        self.fit = (PromptFit.for_tokenizer(self.tokenizer, prompt_tokens) if self.tokenizer is not None
+                    else PromptFit.by_chars(prompt_tokens))
+        self.tree_budget_tokens = prompt_tokens  # plan() asks no budget of its own
 
     def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int, **_: Any) -> list[dict]:
         actions, _ = previous(history)
-        return student_messages(task.intent, actions, observation.url, observation.axtree or "",
-                                tree_budget_tokens=tree_budget, count=self.count)
+        user = student_user_text(task.intent, actions, observation.url, observation.axtree or "")
+        return [{"role": "system", "content": STUDENT_SYSTEM}, {"role": "user", "content": self.fit.fit(user)}]

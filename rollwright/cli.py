@@ -19,7 +19,7 @@ app = typer.Typer(
 # command modules, each with `register(app)`; order is the order in --help (eval, built on the
 # pipeline, comes from actors but sits after train).
 COMMAND_MODULES = ["sites.cli", "tasks.cli", "actors.cli", "judge.cli", "train.cli", "actors.eval_cli",
-                   "report.cli", "rollwright.bench_cli", "cluster.plan_cli"]
+                   "report.cli", "rollwright.bench_cli", "cluster.plan_cli", "rollwright.model_cli"]
 
 
 def _assemble() -> None:

@@ -22,6 +22,17 @@ from typing import Any
 from train.errors import AdapterError
 
 ADAPTER_FILES = ("adapter_config.json", "adapter_model.safetensors")
+SERVING = "rollwright-student.json"  # how to serve it: prompt_tokens, max_new_tokens (train.job.write_serving)
+
+
+def read_serving(adapter: str | Path) -> dict[str, Any] | None:
+    """The serving settings the job wrote beside an adapter; None for an adapter trained before they existed."""
+    import json
+
+    try:
+        return json.loads((Path(adapter) / SERVING).read_text())
+    except (OSError, ValueError):
+        return None
 
 
 def is_adapter(path: str | Path) -> bool:

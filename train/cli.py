@@ -20,7 +20,7 @@ def register(app: typer.Typer) -> None:
     @app.command("train")
     def train(
         run: str = typer.Argument(..., help="run folder holding RUN/examples/ (from `rollwright curate`)"),
-        base_model: str = typer.Option(..., "--base-model", help="local Hugging Face model directory"),
+        base_model: str = typer.Option(..., "--base-model", help="local Hugging Face model directory, or a fetched model name (smollm2-135m)"),
         out: Path = typer.Option(..., "--out", help="adapter folder to write"),
         workers: int = typer.Option(1, "--workers", help="Ray Train workers"),
         gpus_per_worker: float = typer.Option(0.0, "--gpus-per-worker", help="0 trains on CPU"),
@@ -33,6 +33,8 @@ def register(app: typer.Typer) -> None:
         global_batch: int = typer.Option(16, "--global-batch", help="examples per optimizer step"),
         micro_batch: int = typer.Option(4, "--micro-batch", help="examples per forward pass per worker"),
         max_len: int = typer.Option(4096, "--max-len", help="tokens per sequence"),
+        reply_tokens: int = typer.Option(128, "--reply-tokens", help="room for the target; prompts are cut to "
+                                         "max-len minus this, as the served student cuts them"),
         lora_r: int = typer.Option(16, "--lora-r"),
         lora_alpha: int = typer.Option(32, "--lora-alpha"),
         lora_dropout: float = typer.Option(0.05, "--lora-dropout"),
@@ -64,6 +66,7 @@ def register(app: typer.Typer) -> None:
                 run=run, base_model=base_model, out=str(out), workers=workers, gpus_per_worker=gpus_per_worker,
                 cpus_per_worker=cpus_per_worker, dataset=dataset, full_finetune=full_finetune, epochs=epochs,
                 max_steps=max_steps, lr=lr, global_batch=global_batch, micro_batch=micro_batch, max_len=max_len,
+                reply_tokens=reply_tokens,
                 lora_r=lora_r, lora_alpha=lora_alpha, lora_dropout=lora_dropout,
                 lora_modules=split_list(lora_modules), strategy=strategy,
                 checkpoint_every=checkpoint_every, resume=resume, merge=merge, seed=seed,

@@ -18,7 +18,7 @@ from train.errors import ConfigError
 
 class TrainConfig(BaseModel):
     run: str = Field(description="run folder (local path or pyarrow URI) holding RUN/examples/")
-    base_model: str = Field(description="path of a Hugging Face causal LM directory (no hub downloads)")
+    base_model: str = Field(description="a Hugging Face causal LM directory, or a fetched model's name (no hub downloads)")
     out: str = Field(description="where the adapter (or the full model) is written")
     dataset: Literal["partial", "success", "all"] = Field(
         default="partial", description="train on the rows whose Example `dataset` column equals this")
@@ -34,6 +34,10 @@ class TrainConfig(BaseModel):
     global_batch: int = Field(default=16, ge=1, description="examples per optimizer step, all workers together")
     micro_batch: int = Field(default=4, ge=1, description="examples per forward pass on one worker")
     max_len: int = Field(default=4096, ge=16, description="tokens per sequence; the tree part is re-fit to fit")
+    reply_tokens: int | None = Field(
+        default=128, ge=8, description="room kept for the target: prompts are cut to max_len - reply_tokens exactly "
+        "as the served student cuts them, and a longer target is dropped, never cut; None: the older fit, which "
+        "cuts each prompt just enough for its own target")
     full_finetune: bool = Field(default=False, description="train every weight instead of a LoRA adapter")
     lora_r: int = Field(default=16, ge=1)
     lora_alpha: int = Field(default=32, ge=1)
@@ -55,9 +59,17 @@ class TrainConfig(BaseModel):
 
     @model_validator(mode="after")
     def _batches_divide(self) -> TrainConfig:
+        from rollwright.models import ModelError, resolve_model
+
+        try:
+            self.base_model = resolve_model(self.base_model)  # smollm2-135m -> its cached folder
+        except ModelError as e:
+            raise ConfigError(str(e)) from None
         if "://" in self.out:  # the run may live on object storage; the adapter and checkpoints are files here
             raise ConfigError(f"--out {self.out}: the adapter is written to a local folder (copy it to object "
                               "storage afterwards); the run folder itself may be s3://")
+        if self.reply_tokens is not None and self.reply_tokens >= self.max_len:
+            raise ConfigError(f"reply tokens {self.reply_tokens} leave no room for a prompt in max_len {self.max_len}")
         if self.global_batch % self.workers:
             raise ConfigError(f"global batch {self.global_batch} is not divisible by {self.workers} workers")
         per_worker = self.global_batch // self.workers

@@ -58,8 +58,8 @@ def load_tokenizer(path: str) -> Any:
 class Tokenize:
     """Ray Data batch function: Example columns in, input_ids / labels / too_long out."""
 
-    def __init__(self, tokenizer_path: str, max_len: int):
-        self.tokenizer_path, self.max_len = tokenizer_path, max_len
+    def __init__(self, tokenizer_path: str, max_len: int, reply_tokens: int | None = None):
+        self.tokenizer_path, self.max_len, self.reply_tokens = tokenizer_path, max_len, reply_tokens
 
     def __call__(self, batch: Any) -> Any:
         import pyarrow as pa
@@ -71,7 +71,7 @@ class Tokenize:
         ids, labels, too_long = [], [], []
         for prompt, target in zip(batch.column("prompt").to_pylist(), batch.column("target").to_pylist()):
             try:
-                enc = encode_texts(tok, prompt, target, self.max_len)
+                enc = encode_texts(tok, prompt, target, self.max_len, self.reply_tokens)
                 ids.append(enc.input_ids)
                 labels.append(enc.labels)
                 too_long.append(False)
@@ -110,14 +110,24 @@ def read_examples(run: str, dataset: str) -> Any:
     return ds.map_batches(keep_dataset(dataset), batch_format="pyarrow")
 
 
-def build_dataset(run: str, tokenizer_path: str, dataset: str, max_len: int, seed: int, shuffle: bool) -> Any:
+def target_tokens(run: str, dataset: str, tokenizer_path: str) -> list[int]:
+    """Token counts of the chosen data set's targets (with the EOS): what sets the served reply budget."""
+    tok = load_tokenizer(tokenizer_path)
+    table = _open(run).read_table("examples", columns=["dataset", "target"])
+    targets = [t for d, t in zip(table.column("dataset").to_pylist(), table.column("target").to_pylist())
+               if d == dataset]
+    return [len(tok(t, add_special_tokens=False)["input_ids"]) + 1 for t in targets]
+
+
+def build_dataset(run: str, tokenizer_path: str, dataset: str, max_len: int, seed: int, shuffle: bool,
+                  reply_tokens: int | None = None) -> Any:
     """The lazy Ray Dataset the trainer streams; raises NoExamples when the run has no rows."""
     from ray.data import RandomSeedConfig
 
     ds = read_examples(run, dataset)
     if shuffle:
         ds = ds.random_shuffle(seed=RandomSeedConfig(seed=seed, reseed_after_execution=True))
-    return ds.map_batches(Tokenize(tokenizer_path, max_len), batch_format="pyarrow", batch_size=64)
+    return ds.map_batches(Tokenize(tokenizer_path, max_len, reply_tokens), batch_format="pyarrow", batch_size=64)
 
 
 def collate(pad_id: int):

@@ -23,8 +23,9 @@ from pathlib import Path
 from typing import Any
 
 from rollwright.store import RunStore
+from train.adapters import SERVING
 from train.config import TrainConfig, TrainResult
-from train.data import build_dataset, count_examples
+from train.data import build_dataset, count_examples, target_tokens
 from train.errors import ConfigError, NoExamples, TrainError
 from train.model import check_base_model
 
@@ -88,6 +89,21 @@ def _export(checkpoint: Any, out: Path) -> list[dict[str, Any]]:
     return [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines() if line.strip()]
 
 
+def write_serving(out: Path, cfg: TrainConfig) -> dict[str, Any]:
+    """OUT/rollwright-student.json: how to serve what was trained, so eval builds the prompts training saw.
+
+    prompt_tokens is the cut every training prompt got; max_new_tokens comes from the longest target the
+    job kept (targets are ~50 tokens, so a reply needs no 512), plus a little slack."""
+    lengths = sorted(target_tokens(cfg.run, cfg.dataset, cfg.base_model))
+    kept = [n for n in lengths if cfg.reply_tokens is None or n <= cfg.reply_tokens] or [cfg.reply_tokens or 128]
+    info = {"base_model": cfg.base_model, "max_len": cfg.max_len, "reply_tokens": cfg.reply_tokens,
+            "prompt_tokens": cfg.max_len - cfg.reply_tokens if cfg.reply_tokens is not None else None,
+            "max_new_tokens": max(kept) + 8, "target_tokens_median": kept[len(kept) // 2],
+            "target_tokens_max": max(kept), "dataset": cfg.dataset}
+    (out / SERVING).write_text(json.dumps(info, indent=2))
+    return info
+
+
 def _last_line(err: BaseException) -> str:
     lines = [ln.strip() for ln in str(err).splitlines() if ln.strip()]
     return lines[-1] if lines else type(err).__name__
@@ -124,10 +140,12 @@ def run_training(cfg: TrainConfig) -> TrainResult:
         shutil.rmtree(storage, ignore_errors=True)
     total = plan_steps(cfg, examples)
     _ensure_ray()
-    dataset = build_dataset(cfg.run, cfg.base_model, cfg.dataset, cfg.max_len, cfg.seed, cfg.shuffle)
+    dataset = build_dataset(cfg.run, cfg.base_model, cfg.dataset, cfg.max_len, cfg.seed, cfg.shuffle,
+                            cfg.reply_tokens)
     result = _fit(_trainer(cfg, total, dataset))
     out = Path(cfg.out).resolve()
     rows = _export(result.checkpoint, out)
+    write_serving(out, cfg)
     merged = None
     if cfg.merge and not cfg.full_finetune:
         from train.adapters import merge_adapter

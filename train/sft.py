@@ -33,12 +33,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from policies.budget import fit_tree, tokenizer_counter
-from policies.student_prompt import STUDENT_SYSTEM
+from policies.student_prompt import PLAIN_LAYOUT, STUDENT_SYSTEM, TREE_HEADER, PromptFit, chat_messages, render_prompt
+from policies.student_prompt import apply_template as _apply
 from train.errors import ExampleTooLong
 
 IGNORE = -100
-TREE_HEADER = "\n\nACCESSIBILITY TREE:\n"
-PLAIN_LAYOUT = "{system}\n\n{user}\n\n"
+__all__ = ["IGNORE", "PLAIN_LAYOUT", "STUDENT_SYSTEM", "TREE_HEADER", "Encoded", "chat_messages", "encode_example",
+           "encode_texts", "pad_batch", "render_prompt"]
 
 
 @dataclass(frozen=True)
@@ -46,32 +47,6 @@ class Encoded:
     input_ids: list[int]
     labels: list[int]
     refit: bool = False  # the tree part was cut again to fit max_len
-
-
-def chat_messages(prompt: str, target: str | None = None) -> list[dict[str, str]]:
-    """The messages an Example stands for (system, user, and the assistant target when given)."""
-    msgs = [{"role": "system", "content": STUDENT_SYSTEM}, {"role": "user", "content": prompt}]
-    if target is not None:
-        msgs.append({"role": "assistant", "content": target})
-    return msgs
-
-
-def _apply(tokenizer: Any, msgs: list[dict[str, str]], gen: bool) -> str:
-    try:
-        return tokenizer.apply_chat_template(msgs, tokenize=False, add_generation_prompt=gen)
-    except Exception as e:  # templates that refuse a system role: fold it into the first user turn
-        if "system" not in str(e).lower() and "role" not in str(e).lower():
-            raise
-        merged = [{"role": "user", "content": f"{msgs[0]['content']}\n\n{msgs[1]['content']}"}, *msgs[2:]]
-        return tokenizer.apply_chat_template(merged, tokenize=False, add_generation_prompt=gen)
-
-
-def render_prompt(tokenizer: Any, prompt: str) -> str:
-    """The text a server puts before the student's answer (chat template or the plain layout)."""
-    if getattr(tokenizer, "chat_template", None):
-        return _apply(tokenizer, chat_messages(prompt), gen=True)
-    bos = tokenizer.bos_token or ""
-    return bos + PLAIN_LAYOUT.format(system=STUDENT_SYSTEM, user=prompt)
 
 
 def _completion(tokenizer: Any, prompt: str, target: str, prompt_text: str) -> str:
@@ -88,8 +63,13 @@ def _ids(tokenizer: Any, text: str) -> list[int]:
     return list(tokenizer(text, add_special_tokens=False)["input_ids"])
 
 
-def encode_texts(tokenizer: Any, prompt: str, target: str, max_len: int) -> Encoded:
-    """Encode one (prompt, target) pair; see the module docstring for the rules."""
+def encode_texts(tokenizer: Any, prompt: str, target: str, max_len: int, reply_tokens: int | None = None) -> Encoded:
+    """Encode one (prompt, target) pair; see the module docstring for the rules.
+
+    With `reply_tokens` the prompt is fit to `max_len - reply_tokens` by `PromptFit`, exactly as the served
+    student fits it, and a target longer than `reply_tokens` is dropped (ExampleTooLong), never cut."""
+    if reply_tokens is not None:
+        return _encode_fitted(tokenizer, prompt, target, max_len, reply_tokens)
     prompt_text = render_prompt(tokenizer, prompt)
     target_ids = _ids(tokenizer, _completion(tokenizer, prompt, target, prompt_text))
     prompt_ids = _ids(tokenizer, prompt_text)
@@ -115,6 +95,18 @@ def encode_texts(tokenizer: Any, prompt: str, target: str, max_len: int) -> Enco
         prompt_ids = _ids(tokenizer, prompt_text)
         refit = True
     raise ExampleTooLong(f"prompt {len(prompt_ids)} + target {len(target_ids)} tokens exceed max_len {max_len}")
+
+
+def _encode_fitted(tokenizer: Any, prompt: str, target: str, max_len: int, reply_tokens: int) -> Encoded:
+    fitted = PromptFit.for_tokenizer(tokenizer, max_len - reply_tokens).fit(prompt)
+    prompt_text = render_prompt(tokenizer, fitted)
+    target_ids = _ids(tokenizer, _completion(tokenizer, fitted, target, prompt_text))
+    prompt_ids = _ids(tokenizer, prompt_text)
+    if len(target_ids) > reply_tokens:
+        raise ExampleTooLong(f"target {len(target_ids)} tokens exceed the reply budget of {reply_tokens}")
+    if len(prompt_ids) > max_len - reply_tokens:
+        raise ExampleTooLong(f"prompt {len(prompt_ids)} tokens exceed {max_len - reply_tokens} even with no tree")
+    return Encoded(prompt_ids + target_ids, [IGNORE] * len(prompt_ids) + target_ids, fitted != prompt)
 
 
 def encode_example(tokenizer: Any, example: Any, max_len: int) -> Encoded:
