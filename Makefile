@@ -9,7 +9,7 @@ export HF_HUB_DISABLE_UPDATE_CHECK := 1
 export TRANSFORMERS_NO_ADVISORY_WARNINGS := 1
 export RAY_USAGE_STATS_ENABLED := 0
 
-.PHONY: setup chromium test demo bench clean
+.PHONY: setup chromium test check demo bench clean
 
 setup: $(STAMP) chromium
 
@@ -46,6 +46,14 @@ chromium:
 test: setup
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir $(VENV)/docs-site
 	$(BIN)/python -m pytest -q --durations=30
+
+# before a commit, in under a minute: lint, the strict docs build, and the tests that need no browser, Ray,
+# server or model (tests/conftest.py marks the rest `system`; `slow` ones, the docs tests among them, are left
+# to `make test`, which still runs everything)
+check: $(STAMP)
+	$(BIN)/ruff check .
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir $(VENV)/docs-site
+	$(BIN)/python -m pytest -q -m "not system and not slow" -p no:cacheprovider
 
 demo: setup
 	$(BIN)/rollwright demo

@@ -31,9 +31,8 @@ class BrowserPoolImpl:
     async def _ensure(self) -> Any:
         if self.runner is None:
             from actors.episode import EpisodeRunner
-            from actors.policy_factory import build_policy
-
             from actors.host_gate import RayHostGate
+            from actors.policy_factory import build_policy
 
             gate = RayHostGate(self.gate) if self.gate is not None else None
             runner = EpisodeRunner(self.spec, build_policy(self.spec.policy), gate=gate)

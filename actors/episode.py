@@ -65,7 +65,7 @@ class GuardedSession:
     async def _call(self, what: str, coro: Any) -> Any:
         try:
             obs = await asyncio.wait_for(coro, self._t)
-        except asyncio.TimeoutError:
+        except TimeoutError:
             raise StepTimeout(f"{what} took longer than {self._t:g}s") from None
         self._looks += 1
         err = getattr(obs, "error", None) or ""
@@ -128,7 +128,7 @@ class GuardedPolicy:
         while True:
             try:
                 return await asyncio.wait_for(self._p.act(*a, **kw), self._t)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 raise StepTimeout(f"policy took longer than {self._t:g}s") from None
             except Exception as e:
                 if type(e).__name__ != "ServerUnavailable" or time.monotonic() + delay > deadline:
@@ -232,7 +232,7 @@ class EpisodeRunner:
                             screenshots=self.spec.screenshots, seed=ep.seed, attempt=attempt,
                             oracle=self._oracle(), trajectory=record),
                 self.spec.episode_timeout_s)
-        except asyncio.TimeoutError:  # the steps taken so far stay on the record
+        except TimeoutError:  # the steps taken so far stay on the record
             traj = record.model_copy(update={
                 "status": "error", "end_reason": "episode_timeout",
                 "error": f"episode took longer than {self.spec.episode_timeout_s:g}s after {len(record.steps)} steps"})

@@ -59,9 +59,8 @@ def collect(cfg: CollectConfig, progress_stream: Any = None, *, sites_info: dict
     `sites_info` and `tasks` let a caller (the demo, tests) hand over sites it
     runs and tasks it built instead of cfg.sites / cfg.tasks; `pool_factory` replaces the browser
     pools (actors.resources.bring_up), for the control-plane benchmark's simulated ones."""
-    from actors.runtime import init_ray
-
     from actors.resources import load_tasks_for
+    from actors.runtime import init_ray
 
     if cfg.live:  # the open web (actors.live): refused settings fail here, before anything starts
         from actors.live import check_live, live_config

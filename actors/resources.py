@@ -15,7 +15,6 @@ from actors.specs import PolicySpec, PoolSpec
 from rollwright.config import CollectConfig, settings
 
 
-
 @dataclass
 class Resources:
     tasks: list[Any]
@@ -167,9 +166,9 @@ def bring_up(cfg: CollectConfig, *, sites_info: dict[str, Any] | None = None,
 
     from actors.browser_pool import make_pool
     from actors.judging import make_curator, make_judge_actor
+    from actors.placement import Layout, driver_node, multi_node, pin
     from actors.policy_factory import policy_label
     from actors.runtime import pool_strategies
-    from actors.placement import Layout, driver_node, multi_node, pin
     from actors.sink import make_sink
     from actors.sites_host import start_sites
 

@@ -317,7 +317,7 @@ def report(r: dict) -> str:
         row("click alone (resolve id, actionability, settle)", "click_only_ms"),
         f"| `step(type [id] [Lisbon] [0])` / type alone | {_fmt(f.get('step_type_ms'))} / "
         f"{_fmt(f.get('type_only_ms'))} | - |",
-        f"| observe + PNG / observe + JPEG q80 / PNG alone | " + " | ".join(
+        "| observe + PNG / observe + JPEG q80 / PNG alone | " + " | ".join(
             f"{_fmt(p['observe_png_ms'])} / {_fmt(p['observe_jpeg80_ms'])} / {_fmt(p['screenshot_png_only_ms'])}"
             for p in (f, b)) + " |",
         "| tree text: lines (chars); aria_snapshot chars; CDP AX JSON | " + " | ".join(

@@ -48,8 +48,8 @@ def flow_urls(srv, specs=None) -> list[tuple[str, str, str]]:
     out = []
     c = httpx.Client(timeout=10)
     for s in SITES if specs is None else specs:
-        def get(path: str) -> httpx.Response:
-            return c.get(f"http://127.0.0.1:{srv.port}{path}", headers={"Host": s.host}, follow_redirects=True)
+        def get(path: str, host: str = s.host) -> httpx.Response:  # this site's host, bound now
+            return c.get(f"http://127.0.0.1:{srv.port}{path}", headers={"Host": host}, follow_redirects=True)
 
         out.append((s.host, "home", "/"))
         if s.product == "stays":
@@ -113,7 +113,7 @@ def nodelay_vs_nagle(urls, rounds: int) -> tuple[float, float]:
     for sock in (_bind("127.0.0.1", 0), plain):
         srv = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="off"))
         srv.install_signal_handlers = lambda: None  # type: ignore[method-assign]
-        th = threading.Thread(target=lambda: asyncio.run(srv.serve(sockets=[sock])), daemon=True)
+        th = threading.Thread(target=lambda srv=srv, sock=sock: asyncio.run(srv.serve(sockets=[sock])), daemon=True)
         th.start()
         while not srv.started:
             time.sleep(0.01)
@@ -223,7 +223,7 @@ def main(argv: list[str] | None = None) -> int:
         warm = asyncio.run(render_times(app, urls, rounds))
         c = httpx.Client(timeout=10)
         http: list[float] = []
-        for host, kind, path in urls * rounds:
+        for host, _kind, path in urls * rounds:
             t1 = time.perf_counter()
             c.get(f"http://127.0.0.1:{srv.port}{path}", headers={"Host": host})
             http.append((time.perf_counter() - t1) * 1000)

@@ -14,6 +14,7 @@ import datetime as dt
 import sys
 import time
 from collections import Counter
+
 from bench._machine import Run, target
 from bench._results import command, write_section
 
@@ -48,8 +49,8 @@ def run(n: int, today: dt.date) -> str:
     t_feas = time.perf_counter() - t0
 
     t0, c0 = time.perf_counter(), time.process_time()
-    small = generate(n // 10, seed=12, today=today, inventory=inv)
-    t_small, c_small = time.perf_counter() - t0, time.process_time() - c0
+    generate(n // 10, seed=12, today=today, inventory=inv)  # the tenth-size draw: only its CPU time is reported
+    c_small = time.process_time() - c0
     t0, c0 = time.perf_counter(), time.process_time()
     gen = generate(n, seed=11, today=today, inventory=inv)
     t_gen, c_gen = time.perf_counter() - t0, time.process_time() - c0
@@ -63,8 +64,8 @@ def run(n: int, today: dt.date) -> str:
     bad = sum(not t.feasible for t in gen)
     lines = [
         f"- today {today.isoformat()}, inventory seed {INVENTORY_SEED} (open/build {t_inv:.1f}s, not counted below)",
-        "- bookingarena-local: 120 tasks built in {:.2f}s; {} of 120 feasible through the inventory queries "
-        "(checked in {:.2f}s)".format(t_bench, feasible, t_feas),
+        f"- bookingarena-local: 120 tasks built in {t_bench:.2f}s; {feasible} of 120 feasible through the inventory queries "
+        f"(checked in {t_feas:.2f}s)",
         "- constraint means per difficulty (ours vs paper): " + ", ".join(
             f"{d} {bm[d]:.2f} vs {PAPER_MEANS[d]:.2f}" for d in ("easy", "medium", "hard")),
         f"- generator: {n:,} tasks in {t_gen:.1f}s wall ({c_gen:.1f}s CPU) = {n / t_gen:,.0f} tasks/s; budget 60 s "

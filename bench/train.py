@@ -24,6 +24,7 @@ import statistics
 import sys
 import tempfile
 import time
+
 from bench._machine import Run, target
 from bench._results import command, write_section
 
@@ -121,8 +122,8 @@ def run(n_examples: int, hidden: int, layers: int) -> str:
     import ray.data
 
     from rollwright.store import RunStore
-    from train.tiny_model import build_tiny_model
     from train.config import TrainConfig
+    from train.tiny_model import build_tiny_model
 
     model = build_tiny_model(pathlib.Path(tempfile.gettempdir()) / f"rollwright-bench-model-{hidden}x{layers}",
                              hidden=hidden, layers=layers, heads=8, kv_heads=4)

@@ -15,9 +15,10 @@ outside the records (the process that ran the episodes, with its Chromium).
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from statistics import mean
-from typing import Any, Callable
+from typing import Any
 
 from pydantic import BaseModel, Field
 

@@ -60,7 +60,7 @@ class LocalCluster:
                        check=True, env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=180)
         self.started_pids |= _pids_under(self.temp_dir)
 
-    def start(self) -> "LocalCluster":
+    def start(self) -> LocalCluster:
         self._ray("--head", "--port", str(self.gcs_port), "--node-ip-address", "127.0.0.1",
                   "--include-dashboard", "true", "--dashboard-host", "127.0.0.1",
                   "--dashboard-port", str(self.dashboard_port), "--temp-dir", self.temp_dir,
@@ -95,7 +95,7 @@ class LocalCluster:
             psutil.wait_procs(procs, timeout=10)
             self.started_pids = set()
 
-    def __enter__(self) -> "LocalCluster":
+    def __enter__(self) -> LocalCluster:
         return self.start()
 
     def __exit__(self, *exc: object) -> None:

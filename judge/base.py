@@ -31,7 +31,7 @@ class JudgeInputs:
     history: bool = False
 
     @classmethod
-    def parse(cls, spec: str) -> "JudgeInputs":
+    def parse(cls, spec: str) -> JudgeInputs:
         parts = {p.strip().lower() for p in spec.replace(",", "+").split("+") if p.strip()}
         bad = parts - set(INPUT_PARTS)
         if bad or not parts & {"tree", "screenshot"} and parts != {"url"}:

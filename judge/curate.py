@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from judge.agreement import agree as agree_verdicts
-from judge.values import kind_of
 from judge.relabel import TemplateRelabeller, template_reasoning, template_task
+from judge.values import kind_of
 from policies.student_prompt import student_target, student_user_text
 from rollwright.schema import Constraint, Example, Step, Trajectory, Verdict
 

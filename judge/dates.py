@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import datetime as dt
 import re
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Callable, Iterator, Literal, Union
+from typing import Literal, Union
 
 Locale = Literal["us", "eu"]
 LocaleArg = Union[Locale, Callable[[], Locale]]  # a callable is asked only when a numeric date needs the order

@@ -10,8 +10,9 @@ regex hit lands (a checked box, a field's value).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from functools import lru_cache
-from typing import Any, Callable
+from typing import Any
 from urllib.parse import unquote, unquote_plus, urlsplit
 
 from judge.query_roles import key_role

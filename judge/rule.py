@@ -20,7 +20,7 @@ itself shows (`judge.locale_guess`).
 from __future__ import annotations
 
 import re
-from typing import Callable
+from collections.abc import Callable
 
 from judge import rule_cues as C
 from judge.base import TREE_URL, Judge, JudgeInputs, verdict

@@ -5,10 +5,10 @@ from __future__ import annotations
 from judge.dates import Locale, LocaleArg, has_date
 from judge.locale_guess import guess_locale
 from judge.page import PageView, cached_property
-from judge.values import kind_of, matches
 from judge.rule_filters import FilterChecks
 from judge.rule_search import SearchChecks
 from judge.rule_text import Check, page_kind
+from judge.values import kind_of, matches
 from rollwright.schema import Constraint, Task
 
 

@@ -8,20 +8,20 @@ from judge import rule_cues as C
 from judge.dates import has_date
 from judge.page import line_at
 from judge.places import fold
-from judge.values import category, matches, to_bool, to_int, to_number
 from judge.query_roles import key_role
 from judge.rule_text import (
-    Check,
     _BOUND_LINK,
     _CHIP_WORDS,
     _PRICE_KEY,
     _SEARCH_CATEGORIES,
-    value_words,
     _UPTO_WORDS,
+    Check,
     _amenity_keys,
     _category_rx,
     _names_rx,
+    value_words,
 )
+from judge.values import category, matches, to_bool, to_int, to_number
 from rollwright.schema import Constraint
 
 _YES_NO = re.compile(r"\s*[:\-–]\s*(yes|no|included|not available|available|✓|✗)\b")

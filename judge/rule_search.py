@@ -3,7 +3,6 @@ widgets, page text); the first tier that shows a value decides."""
 
 from __future__ import annotations
 
-
 import re
 from functools import lru_cache
 
@@ -12,11 +11,10 @@ from judge.dates import find_dates
 from judge.page import line_at
 from judge.places import canonical_place, fold, place_rx
 from judge.query_roles import endpoint_of
-from judge.values import to_int
 from judge.rule_text import (
     _AGE_SEP,
-    Check,
     _RANGE,
+    Check,
     _count_rx,
     _count_value,
     _endpoint_slot,
@@ -25,8 +23,8 @@ from judge.rule_text import (
     _place_in,
     _same,
 )
+from judge.values import to_int
 from rollwright.schema import Constraint
-
 
 _UNSHOWN_DEFAULT = {"children": 0, "rooms": 1}
 _CAPACITY = re.compile(r"(?:up to|max(?:imum)?|sleeps|fits)\s*$")

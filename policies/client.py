@@ -166,7 +166,7 @@ class ChatClient:
             try:
                 async with http.post(url, data=data) as resp:
                     status, raw, retry_after = resp.status, await resp.read(), _retry_after(resp.headers)
-            except (aiohttp.ClientError, asyncio.TimeoutError) as e:  # refused, reset, timeouts, bad framing
+            except (TimeoutError, aiohttp.ClientError) as e:  # refused, reset, timeouts, bad framing
                 last, status = f"{type(e).__name__}: {e}".rstrip(": "), None
             else:
                 if status < 300:
@@ -213,7 +213,7 @@ class ChatClient:
         try:
             async with http.get(self.base_url + "/models", timeout=aiohttp.ClientTimeout(total=timeout_s)) as resp:
                 return resp.status == 200
-        except (aiohttp.ClientError, asyncio.TimeoutError):
+        except (TimeoutError, aiohttp.ClientError):
             return False
 
     async def aclose(self) -> None:
@@ -221,7 +221,7 @@ class ChatClient:
             await self._http.close()
             self._http = None
 
-    async def __aenter__(self) -> "ChatClient":
+    async def __aenter__(self) -> ChatClient:
         return self
 
     async def __aexit__(self, *exc: object) -> None:

@@ -76,7 +76,7 @@ class ServerPool:
         for c in self.clients:
             await c.aclose()
 
-    async def __aenter__(self) -> "ServerPool":
+    async def __aenter__(self) -> ServerPool:
         return self
 
     async def __aexit__(self, *exc: object) -> None:

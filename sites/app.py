@@ -126,7 +126,7 @@ def build_sites_app(inv: Inventory, store: OracleStore, faults: Faults, realism:
     """One app per site of `specs` (default: the 20 hand-made sites), routed by Host header."""
     env = make_env()
     apps = {}
-    for i, spec in enumerate(SITES if specs is None else specs):
+    for spec in SITES if specs is None else specs:
         ctx = SiteCtx(spec, inv, env, store, faults, realism, random.Random(f"{realism.seed}:{spec.name}"))
         apps[spec.host] = site_app(spec, ctx)
     return HostRouter(apps)

@@ -45,8 +45,9 @@ from typing import Any
 
 from sites.catalog import site_by_name
 from sites.inventory_build import SITE_BIT, build_inventory, cached_inventory, norm
+from sites.matching import itinerary as make_itinerary
+from sites.matching import listing_matches, sort_stays, trip_matches, window
 from sites.models import AMENITIES, Airport, BusTrip, City, Flight, Itinerary, Listing, RouteOption
-from sites.matching import itinerary as make_itinerary, listing_matches, sort_stays, trip_matches, window
 from sites.pricing import bus_fare, fare, stay_price
 
 __all__ = ["Inventory", "build_inventory", "cached_inventory"]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import random
-from typing import Callable
+from collections.abc import Callable
 
 _HOTEL_WORDS = ["Aster", "Lumen", "Meridian", "Juniper", "Cobalt", "Ivory", "Larkspur", "Beacon", "Solace", "Verdant",
                 "Halcyon", "Orchard", "Copper", "Saffron", "Tidewater", "Granite", "Willow", "Emberly", "Northgate",

@@ -18,9 +18,10 @@ Styles (REALWEB.md's table, with names of our own):
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any, Callable
+from typing import Any
 from urllib.parse import urlencode
 
 from sites.inventory_build import slugify

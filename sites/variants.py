@@ -27,7 +27,7 @@ from functools import lru_cache
 from sites.catalog import FLIGHT_BASE, HOTEL_FILTERS, RENTAL_FILTERS, SiteSpec, Theme
 from sites.locales import LOCALES
 from sites.urls_stays import OpaqueStayUrls
-from sites.variant_words import (AMENITY_WORDS, BUS, COMMON, ENDINGS, FLIGHTS, STAYS, STEMS, TAGLINES)
+from sites.variant_words import AMENITY_WORDS, BUS, COMMON, ENDINGS, FLIGHTS, STAYS, STEMS, TAGLINES
 
 _NAME = re.compile(r"^([a-z]+)-(\d+)-(\d+)$")
 MAX_INDEX = 100_000

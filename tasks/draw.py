@@ -15,8 +15,9 @@ import datetime as dt
 import math
 import random
 import weakref
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from sites.catalog import SiteSpec
 from sites.inventory import Inventory

@@ -90,3 +90,37 @@ def s3_server():
             else:
                 os.environ[k] = v
         srv.stop()
+
+
+# `make check` runs `pytest -m "not system and not slow"`: the tests that need no browser, Ray, server or model,
+# so a change is checked in under a minute; `make test` (CI) runs everything. A test is a system test when it
+# asks for one of these fixtures (directly or through another) or lives in a module listed below.
+SYSTEM_FIXTURES = {
+    "ray_session", "sites_server", "sites_browser", "s3_server",  # this file
+    "walk_site",  # tests/actors: a site for Ray episodes
+    "tiny_model", "tokenizer", "hf_server", "page_server", "browser",  # tests/policies, tests/train, tests/webenv
+    "pages", "open_session", "server", "arena_tasks", "report_browser", "page",  # tests/webenv, sites, report
+    "proxied",  # tests/webenv/test_proxy.py: Chromium through the proxy
+}
+# modules whose tests start such things themselves (Browser.launch, ray.init, a server process, a model)
+SYSTEM_MODULES = {
+    "tests/cluster/test_netns_cluster.py", "tests/cluster/test_two_node.py",  # clusters of Ray nodes
+    "tests/policies/test_specs_server.py", "tests/actors/test_llm_server.py",  # LLM server processes
+    "tests/webenv/test_demo.py",  # the browser env's demo: Chromium
+    # known-heavy: each takes 3 s or more here (a whole report with its plots, torch, servers that time out)
+    "tests/report/test_student.py", "tests/report/test_cli.py", "tests/report/test_safety.py",
+    "tests/report/test_summary_page.py", "tests/train/test_sft.py", "tests/policies/test_client.py",
+    "tests/policies/test_episode.py",
+}
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "system: needs a browser, Ray, a server or a model, or is known to be heavy "
+                                       "(not in `make check`)")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.nodeid.split("::")[0]
+        if module in SYSTEM_MODULES or SYSTEM_FIXTURES.intersection(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.system)

@@ -236,7 +236,7 @@ class Browser:
         if self._browser is not None:
             try:
                 await asyncio.wait_for(self._browser.close(), 15.0)
-            except (PlaywrightError, asyncio.TimeoutError):
+            except (TimeoutError, PlaywrightError):
                 pass  # already dead or hung: stopping the driver below ends its process either way
         if self._pw is not None:
             try:

@@ -180,7 +180,7 @@ class HostLimiter:
                     wake = min(wake, min(h.inflight.values()) + lim.hold_max_s)
                 try:
                     await asyncio.wait_for(h.cond.wait(), max(0.0, wake - now))
-                except asyncio.TimeoutError:
+                except TimeoutError:
                     pass
             ticket = f"{host}#{next(self._ids)}"
             h.inflight[ticket] = now

@@ -31,7 +31,7 @@ from collections.abc import Iterable
 from urllib.parse import urlsplit
 
 from webenv.addresses import IPAddress, address_risk, ip_of
-from webenv.resolve import Resolver, ResolveError, SystemResolver
+from webenv.resolve import ResolveError, Resolver, SystemResolver
 from webenv.urlpolicy import UrlPolicy
 
 _CHUNK = 64 * 1024
@@ -164,7 +164,7 @@ class SafeProxy:
         else:
             try:
                 ips = await asyncio.wait_for(self.resolver.resolve(host, port), self.connect_timeout_s)
-            except (ResolveError, asyncio.TimeoutError) as e:
+            except (TimeoutError, ResolveError) as e:
                 raise _Answer(502, f"cannot resolve {host}: {str(e) or 'timed out'}") from None
         for ip in ips:
             risk = address_risk(ip)
@@ -180,7 +180,7 @@ class SafeProxy:
             try:
                 return await asyncio.wait_for(asyncio.open_connection(str(ip), port, limit=self.max_head_bytes),
                                               self.connect_timeout_s)
-            except (OSError, asyncio.TimeoutError):
+            except (TimeoutError, OSError):
                 continue
         raise _Answer(502, f"cannot connect to {host}:{port}")
 
@@ -202,7 +202,7 @@ class SafeProxy:
             await self._answer(writer, a)
         except asyncio.LimitOverrunError:
             await self._answer(writer, _Answer(431, "request head too large"))
-        except (asyncio.IncompleteReadError, asyncio.TimeoutError, ConnectionError, OSError):
+        except (TimeoutError, asyncio.IncompleteReadError, ConnectionError, OSError):
             pass  # the client or the server went away or went quiet: nothing to tell anyone
         finally:
             writer.close()
@@ -345,7 +345,7 @@ class SafeProxy:
             while True:
                 try:
                     data = await asyncio.wait_for(src.read(_CHUNK), self.idle_timeout_s)
-                except asyncio.TimeoutError:
+                except TimeoutError:
                     if time.monotonic() - last[0] < self.idle_timeout_s:
                         continue  # the other direction is busy (a socket that only pushes)
                     raise

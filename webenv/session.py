@@ -142,7 +142,7 @@ class Session:
             screenshot = "png"
         try:
             obs = await asyncio.wait_for(self._observe(screenshot, quality, max_chars), self.timeouts.observe_s)
-        except asyncio.TimeoutError:
+        except TimeoutError:
             self._check_alive()
             page = self.active
             obs = Observation(url=page.url if page else "", title="", tabs=self._tabs_quick(),
@@ -213,7 +213,7 @@ class Session:
                 await asyncio.wait_for(self.act(action), self.timeouts.step_s)
             except ActionError as e:
                 action_error = str(e)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 page_error = f"the action did not finish within {self.timeouts.step_s:g} s"
             except BrowserCrashed:
                 raise
@@ -286,7 +286,7 @@ class Session:
             self._new_page.clear()
             try:
                 await asyncio.wait_for(self._new_page.wait(), cap)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 pass
         await watch.settle(max(0.0, min(self.timeouts.settle_s, deadline - time.monotonic())),
                            leaving_since=ends_before if leaving else None)
@@ -302,7 +302,7 @@ class Session:
         self.routing.close()
         try:
             await asyncio.wait_for(self.context.close(), 10.0)
-        except (PlaywrightError, asyncio.TimeoutError):
+        except (TimeoutError, PlaywrightError):
             pass  # the browser is gone or hung: its contexts go with it (restart() or close() of the browser)
 
 
@@ -328,5 +328,5 @@ async def _after_action(page: Any, wait_s: float) -> tuple[int, bool]:
         return int(n or 0), bool(leaving)
     except PlaywrightError:  # the document went away under the call: a navigation is under way
         return 0, True
-    except (asyncio.TimeoutError, TypeError, ValueError):  # busy, or a page that overwrote the counter
+    except (TimeoutError, TypeError, ValueError):  # busy, or a page that overwrote the counter
         return 0, False

@@ -13,7 +13,6 @@ from typing import Any
 
 from playwright.async_api import Error as PlaywrightError
 
-
 DOWNLOAD_GRACE_S = 1.0
 
 
@@ -104,7 +103,7 @@ class PageWatch:
             self.fresh = False
             try:  # Playwright knows whether the load already happened
                 await asyncio.wait_for(self.page.wait_for_load_state("load"), max(cap_s, 0.0))
-            except (PlaywrightError, asyncio.TimeoutError):  # closed before it loaded, or still loading
+            except (TimeoutError, PlaywrightError):  # closed before it loaded, or still loading
                 return False
         return await self._until(self.quiet, deadline)
 
@@ -117,7 +116,7 @@ class PageWatch:
             self._changed.clear()
             try:
                 await asyncio.wait_for(self._changed.wait(), left)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 return False
         return True
 

@@ -11,7 +11,6 @@ Playwright's own browser download is never needed: bg_patch.py points BrowserGym
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from bench import _browsergym

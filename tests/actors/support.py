@@ -51,7 +51,7 @@ class WalkSite:
         self._server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="error"))
         self._thread = threading.Thread(target=self._server.run, daemon=True)
 
-    def start(self) -> "WalkSite":
+    def start(self) -> WalkSite:
         self._thread.start()
         while not self._server.started:
             time.sleep(0.02)

@@ -36,9 +36,9 @@ def test_vllm_only_with_gpus_and_the_extra_installed():
 
 
 def test_the_installed_check_finds_what_is_installed():
-    from actors.evaluate import vllm_installed
-
     import importlib.util
+
+    from actors.evaluate import vllm_installed
 
     assert vllm_installed() == (importlib.util.find_spec("vllm") is not None)
 

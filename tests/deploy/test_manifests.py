@@ -17,10 +17,10 @@ from typing import Any
 import pytest
 import yaml
 
-Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser where there is one: 10x faster
-
 from rollwright.config import load_config
 from tests.deploy.kube_schema import ROOT, errors
+
+Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser where there is one: 10x faster
 
 KUBERAY = ROOT / "deploy" / "kuberay"
 MANIFESTS = sorted(KUBERAY.glob("*.yaml"))

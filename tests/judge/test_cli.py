@@ -34,7 +34,7 @@ def _write_run(path, n=3):
 
 def test_judge_then_curate_resumable(tmp_path):
     run = tmp_path / "run"
-    trajs = _write_run(run)
+    _write_run(run)
     cli = CliRunner()
     r = cli.invoke(app, ["judge", str(run), "--judge", "rule", "--judge", "oracle"])
     assert r.exit_code == 0, r.output

@@ -27,7 +27,7 @@ def test_any_word_matches_a_search_of_the_lowered_bytes():
         low = page.encode("utf-8", "replace").lower()
         want = any(w.lower().encode("utf-8") in low for w in words)
         assert any_word(page, low, words) is want, (words, page)
-        assert any_word(page, None, words, lambda: low) is want
+        assert any_word(page, None, words, lambda: low) is want  # noqa: B023 - called before the loop moves on
 
 
 def _slow_find_dates(text: str, locale: str):

@@ -1,7 +1,7 @@
 """The rule judge on hand-written pages in the tree format webenv emits."""
 
-from judge.rule import RuleJudge, page_kind
 from judge.page import PageView
+from judge.rule import RuleJudge, page_kind
 from rollwright.schema import Constraint
 from tests.judge.helpers import step, task
 

@@ -1,7 +1,6 @@
 """ChatClient against real HTTP servers: the scripted double for protocol edge cases, `transformers serve` for real."""
 
 import asyncio
-import time
 
 import pytest
 

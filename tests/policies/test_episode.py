@@ -4,7 +4,6 @@ import pytest
 
 from policies.client import ChatClient
 from policies.episode import run_episode
-from policies.errors import ServerUnavailable
 from policies.pool import ServerPool
 from policies.student import StudentPolicy
 from policies.student_prompt import ACTION_PHRASE, student_messages

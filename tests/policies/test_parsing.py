@@ -41,7 +41,7 @@ VARIANTS = [
     # no phrase: one action line by itself
     ("The pets filter is off, so I tick it.\nclick [24]", "The pets filter is off, so I tick it.", "click [24]"),
     # the phrase in other case and spacing; spaces inside the action normalised
-    (f"Go.\nin summary,  the next action I will perform is\n```click  [5]```", "Go.", "click [5]"),
+    ("Go.\nin summary,  the next action I will perform is\n```click  [5]```", "Go.", "click [5]"),
     # the same action twice without the phrase is still one action
     ("I will click [5].\n```click [5]```\nso: ```click [5]```", "I will click [5].", "click [5]"),
 ]

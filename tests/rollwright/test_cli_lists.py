@@ -9,9 +9,10 @@ A last test walks the assembled CLI so a new list option cannot go untested.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 import typer

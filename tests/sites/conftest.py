@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.conftest import OFFLINE_TODAY as TODAY  # tests import TODAY from here
+from tests.conftest import OFFLINE_TODAY as TODAY  # noqa: F401 - tests import TODAY from here
 
 
 @pytest.fixture(scope="session")

@@ -75,7 +75,7 @@ class ScriptedLLM:
                       "total_tokens": prompt_tokens + len(out.split())},
         })
 
-    def __enter__(self) -> "ScriptedLLM":
+    def __enter__(self) -> ScriptedLLM:
         self._thread.start()
         deadline = time.time() + 10
         while not self._server.started:

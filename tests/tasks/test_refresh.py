@@ -1,6 +1,8 @@
 import datetime as dt
 import json
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from rollwright.cli import app
@@ -100,10 +102,6 @@ def test_cli_refresh_dates_rewrites_the_file(tmp_path):
     bad = CliRunner().invoke(app, ["tasks", "refresh-dates", str(tmp_path / "none.jsonl")])
     assert bad.exit_code == 2 and "no such file" in bad.output
     assert json.loads(f.read_text())["task_id"] == "t1"
-
-
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 
 @settings(max_examples=150, deadline=None)

@@ -6,8 +6,20 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from webenv import (ActionParseError, Click, CloseTab, GoBack, GoForward, Goto, Hover, NewTab, Stop, TabFocus, Type,
-                    parse_action)
+from webenv import (
+    ActionParseError,
+    Click,
+    CloseTab,
+    GoBack,
+    GoForward,
+    Goto,
+    Hover,
+    NewTab,
+    Stop,
+    TabFocus,
+    Type,
+    parse_action,
+)
 
 ids = st.from_regex(r"[A-Za-z0-9_.:-]{1,8}", fullmatch=True)
 # text on one line (the grammar is line-based); brackets, spaces and flag-like tails included

@@ -230,7 +230,7 @@ async def test_url_policy_applies_in_the_proxy(sites):
                          max_refusals=2) as p:
         assert (await ask(p, get(f"http://shop.example.com:{port}/")))[0] == 200
         _, h1, _ = await ask(p, get(f"http://internal.example.com:{port}/"))  # pinned address, denied name
-        _, h2, _ = await ask(p, f"CONNECT example.org:443 HTTP/1.1\r\nHost: example.org:443")
+        _, h2, _ = await ask(p, "CONNECT example.org:443 HTTP/1.1\r\nHost: example.org:443")
         _, h3, _ = await ask(p, get("http://127.0.0.1/"))
         assert "deny-list" in h1["x-rollwright-refused"] and "allow-list" in h2["x-rollwright-refused"]
         assert "allow-list" in h3["x-rollwright-refused"]
