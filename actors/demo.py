@@ -59,7 +59,7 @@ def evaluate_student(out: str, base: str, adapter: str, concurrency: int, eval_t
     try:
         ev = run_eval(tasks="bookingarena-local", base_model=base, adapter=adapter, out=f"{out}/eval",
                       judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=6, progress="lines",
-                      policy_options={"max_tokens": 64, "context_tokens": 2048}, eval_sites=eval_sites,
+                      policy_options={"context_tokens": 2048}, eval_sites=eval_sites,
                       train_sites=train_sites)
     except Exception as e:  # the trained student stays; say that the eval (not training) failed
         return {"eval_error": _cause(e)}

@@ -76,6 +76,26 @@ def serve_spec(base_model: str, adapter: str | None, out: str, server: Server) -
     return f"hf:{merged}"
 
 
+STUDENT_STOP = ["```\n", "``` "]  # a closing fence: the trained format opens one with the action right after it
+
+
+def student_options(base_model: str, adapter: str | None, given: dict[str, Any] | None) -> dict[str, Any]:
+    """The student's policy options: the base's tokenizer always (its own token counts set the prompt), and
+    from a trained adapter the prompt_tokens and reply budget its training used, with a stop at the closing
+    fence; what the caller gives wins."""
+    from rollwright.models import context_tokens
+
+    opts: dict[str, Any] = {"tokenizer": base_model, "context_tokens": context_tokens(base_model)}
+    serving = None
+    if adapter:
+        from train.adapters import read_serving
+
+        serving = read_serving(adapter)
+    if serving and serving.get("prompt_tokens"):
+        opts.update(prompt_tokens=serving["prompt_tokens"], max_tokens=serving["max_new_tokens"], stop=STUDENT_STOP)
+    return {**opts, **(given or {})}
+
+
 def run_eval(*, tasks: str, base_model: str, adapter: str | None, out: str, judges: list[str],
              limit: int | None = None, concurrency: int = 4, max_steps: int = 30, address: str | None = None,
              resume: bool = False, progress: str = "auto", today: str | None = None,
@@ -102,6 +122,10 @@ def run_eval(*, tasks: str, base_model: str, adapter: str | None, out: str, judg
         else:
             task_list = load_tasks(tasks, today=day)[:limit]
         section = eval_section(train, eval_sites or tasks, task_list)
+    from rollwright.models import resolve_model
+
+    base_model = resolve_model(base_model)  # smollm2-135m -> its cached folder; ModelNotFetched says how to fetch
+    policy_options = student_options(base_model, adapter, policy_options)
     init_ray(address)
     choice = choose_server()
     spec = serve_spec(base_model, adapter, out, choice.server)

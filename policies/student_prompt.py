@@ -48,7 +48,7 @@ def student_user_text(task: str, previous_actions: list[str], url: str, tree: st
         f"TASK: {task}\n\n"
         f"PREVIOUS ACTIONS:\n{history}\n\n"
         f"URL: {url}\n\n"
-        f"ACCESSIBILITY TREE:\n{defuse_headers(fit_tree(tree, tree_budget_tokens, count))}"
+        f"ACCESSIBILITY TREE:\n{defuse_headers(fit_tree(tree, tree_budget_tokens, count, query=task))}"
     )
 
 

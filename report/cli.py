@@ -43,10 +43,24 @@ def register(app: typer.Typer) -> None:
         name: str = typer.Argument(..., help="datasets | constraints | judge-inputs | teachers"),
         out: str = typer.Option(..., "--out", help="experiment folder (its runs and its report go here)"),
         run: Optional[str] = typer.Option(None, "--run", help="an existing run to start from (collected, judged)"),
-        tasks: int = typer.Option(12, "--tasks", help="generated training tasks to collect when no --run is given"),
-        eval_tasks: int = typer.Option(4, "--eval-tasks", help="bookingarena-local tasks each student is evaluated on"),
-        base_model: Optional[str] = typer.Option(None, "--base-model", help="student base model (default: the tiny one)"),
-        train_steps: int = typer.Option(6, "--train-steps", help="optimizer steps per student"),
+        tasks: Optional[int] = typer.Option(None, "--tasks", help="generated training tasks to collect when no --run "
+                                            "is given (datasets: 40; others: 12)"),
+        eval_tasks: Optional[int] = typer.Option(None, "--eval-tasks", help="held-out bookingarena-local tasks per "
+                                                 "model (datasets: 20; others: 4)"),
+        base_model: Optional[str] = typer.Option(None, "--base-model", help="student base: a model folder or a "
+                                                 "fetched name such as smollm2-135m (default: the tiny one)"),
+        train_steps: Optional[int] = typer.Option(None, "--train-steps", help="optimizer steps per student "
+                                                  "(datasets: 24; others: 6)"),
+        unseen_tasks: Optional[int] = typer.Option(None, "--unseen-tasks", help="datasets: tasks on unseen variant "
+                                                   "sites per model (10)"),
+        other_tasks: Optional[int] = typer.Option(None, "--other-tasks", help="datasets: tasks per split for the "
+                                                  "success and all students (10)"),
+        step_eval: Optional[int] = typer.Option(None, "--step-eval", help="datasets: held-out teacher steps "
+                                                "scored offline per split (24)"),
+        max_len: Optional[int] = typer.Option(None, "--max-len", help="datasets: training length; prompts are cut "
+                                              "to it less the reply budget (1024)"),
+        eval_max_steps: Optional[int] = typer.Option(None, "--eval-max-steps", help="datasets: steps per "
+                                                     "evaluation episode (15)"),
         concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
         teacher: Optional[list[str]] = typer.Option(None, "--teacher",
                                                     help="teachers: a teacher spec or 'scripted'; repeat the flag"),
@@ -59,6 +73,7 @@ def register(app: typer.Typer) -> None:
         constraints: per-constraint success of --run. judge-inputs: --run judged again per input variant,
         each against the oracle. teachers: --teacher specs compared on bookingarena-local.
 
+        Example: rollwright experiment datasets --base-model smollm2-135m --out runs/exp
         Example: rollwright experiment datasets --out runs/exp-datasets --run runs/demo
         """
         from actors.cli import _fail, _run_guarded
@@ -71,9 +86,12 @@ def register(app: typer.Typer) -> None:
         from actors.runtime import quiet_env
 
         quiet_env()
-        res = _run_guarded(run_experiment, name, out=out, run=run, tasks=tasks, eval_tasks=eval_tasks,
-                           base_model=base_model, train_steps=train_steps, concurrency=concurrency,
-                           teachers=teacher, llm_url=llm_url, llm_model=llm_model)
+        sizes = {"tasks": tasks, "eval_tasks": eval_tasks, "train_steps": train_steps, "unseen_tasks": unseen_tasks,
+                 "other_tasks": other_tasks, "step_eval": step_eval, "max_len": max_len,
+                 "eval_max_steps": eval_max_steps}
+        res = _run_guarded(run_experiment, name, out=out, run=run, base_model=base_model, concurrency=concurrency,
+                           teachers=teacher, llm_url=llm_url, llm_model=llm_model,
+                           **{k: v for k, v in sizes.items() if v is not None})
         typer.echo(res.text)
         typer.echo(f"\nwrote {res.page}")
 

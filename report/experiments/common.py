@@ -64,7 +64,9 @@ class Experiment:
             return Cell(text)
         return Cell(f"{text} [{rid}]", href=ref.href)
 
-    def write_page(self, what: str, tables: list[Table], caveats: list[str], figures: dict[str, Any]) -> str:
+    def write_page(self, what: str, tables: list[Table], caveats: list[str], figures: dict[str, Any],
+                   plots: list[dict[str, str]] | None = None) -> str:
+        """`plots`: {src, alt} of SVGs already written under OUT/report/experiments/ (src relative to it)."""
         d = self.report_dir
         copy_static(d)
         json_name = f"{self.name}.json"
@@ -73,7 +75,7 @@ class Experiment:
                           "runs": [r.__dict__ for r in self.runs]}, indent=2, default=str))
         page = render("experiment.html.j2", title=f"experiment {self.name}", root="../", run_label=self.out,
                       has_viewer=os.path.exists(os.path.join(d, "viewer.html")),
-                      name=self.name, what=what, tables=tables, caveats=caveats, runs=self.runs,
+                      name=self.name, what=what, tables=tables, caveats=caveats, runs=self.runs, plots=plots,
                       written=dt.datetime.now().strftime("%Y-%m-%d %H:%M"), json_name=json_name)
         path = os.path.join(d, "experiments", f"{self.name}.html")
         write(path, page)
