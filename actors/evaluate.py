@@ -11,9 +11,10 @@ installed; otherwise the adapter is merged into the base and served with
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Literal
+from typing import Any, Literal
 
 from rollwright.config import CollectConfig
 

@@ -11,10 +11,10 @@ so no value can close the block.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
-import hashlib
 from functools import lru_cache
 from typing import Any
 

@@ -13,8 +13,17 @@ import io
 import random
 from typing import Any
 
-from rollwright.schema import (Constraint, ConstraintVerdict, Example, PageState, Step, Task, Trajectory, Verdict,
-                               traj_id)
+from rollwright.schema import (
+    Constraint,
+    ConstraintVerdict,
+    Example,
+    PageState,
+    Step,
+    Task,
+    Trajectory,
+    Verdict,
+    traj_id,
+)
 from rollwright.store import RunStore
 
 SITES = ["harborline", "trivista", "farepilot", "staynest", "busline"]

@@ -45,7 +45,7 @@ class Table:
 
 def judge_names(judged: dict[str, Any]) -> list[str]:
     """Judges in reading order: the oracle (the reference) first."""
-    names = list((judged.get("judges") or {}))
+    names = list(judged.get("judges") or {})
     return sorted(names, key=lambda n: (n != "oracle", n))
 
 
@@ -145,7 +145,7 @@ def confusion_tables(judged: dict[str, Any]) -> list[Table]:
         t = Table(f"{name} against the oracle, per constraint kind",
                   ["kind", "n", "accuracy %", "precision %", "recall %", "TP (both met)", "FP (judge met, oracle not)",
                    "FN (oracle met, judge not)", "TN (both unmet)", "unjudged"], id=f"confusion-{name}")
-        kinds = sorted((k for k in acc if k not in ("mistakes", "all")))
+        kinds = sorted(k for k in acc if k not in ("mistakes", "all"))
         for k in kinds + (["all"] if "all" in acc else []):
             r, cf = acc[k], acc[k]["confusion"]
             t.add(k, r["n"], pct(r["accuracy"]), pct(r["precision"]), pct(r["recall"]),

@@ -8,7 +8,6 @@ kind are not written at all, so no stored blob can be opened as a document.
 from __future__ import annotations
 
 import os
-from typing import Any
 
 from report.curve import csr_svg
 from report.figures import TrajFigures

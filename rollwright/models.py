@@ -162,6 +162,7 @@ def _convert(gguf: Path, out: Path) -> None:
 
     hf_logging.set_verbosity_error()
     hf_logging.disable_progress_bar()
+    os.environ.setdefault("TQDM_DISABLE", "1")  # the GGUF reader's own progress bar
     folder, file = str(gguf.parent), gguf.name
     loaded = AutoModelForCausalLM.from_pretrained(folder, gguf_file=file, torch_dtype=torch.float32)
     tok = AutoTokenizer.from_pretrained(folder, gguf_file=file)

@@ -7,7 +7,6 @@ from typing import Optional
 
 import typer
 
-
 DATASETS = ("partial", "success", "all")
 
 

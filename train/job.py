@@ -44,8 +44,8 @@ def _ensure_ray() -> None:
     import ray
 
     if not ray.is_initialized():  # a Ray of its own spills where $ROLLWRIGHT_RAY_SPILL says (rollwright.spill)
-        from rollwright.ray_env import one_machine_env
         from rollwright.config import settings
+        from rollwright.ray_env import one_machine_env
         from rollwright.spill import spill_kwargs
 
         one_machine_env()

@@ -134,6 +134,7 @@ def train_loop(config: dict[str, Any]) -> None:
     import ray.train.torch
     import torch
     import torch.distributed as dist
+
     from train.config import TrainConfig
     from train.data import collate, load_tokenizer
     from train.model import build_model

@@ -86,7 +86,9 @@ class StepScores:
     element_shown: int = 0  # steps whose teacher element survived the prompt's cut (the ceiling)
 
     def figures(self) -> dict[str, Any]:
-        rate = (lambda k: round(k / self.n, 4) if self.n else None)
+        def rate(k: int) -> float | None:
+            return round(k / self.n, 4) if self.n else None
+
         return {"n": self.n, "parsed": rate(self.parsed), "element": rate(self.element), "op": rate(self.op),
                 "step_sr": rate(self.step_sr), "element_recall": rate(self.element_shown)}
 

@@ -23,7 +23,7 @@ from collections.abc import Callable
 from typing import Any
 
 from report.experiments.common import CPU_CAVEAT, Experiment, Result
-from report.tables import Table, pct
+from report.tables import pct
 
 DATASETS = [("success", "successes only"), ("all", "all trajectories"), ("partial", "partial successes (curated prefixes)")]
 SPLITS = {"held-out-tasks": "bookingarena-local", "unseen-sites": "variants:101:5"}
@@ -74,8 +74,8 @@ def _teacher_tasks(split: str, limit: int) -> list[Any]:
 
 
 def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20, base_model: str | None = None,
-        train_steps: int = 24, concurrency: int = 4, unseen_tasks: int = 10, other_tasks: int = 10,
-        step_eval: int = 24, max_len: int = 1024, eval_max_steps: int = 15, global_batch: int = 8,
+        train_steps: int = 12, concurrency: int = 2, unseen_tasks: int = 10, other_tasks: int = 10,
+        step_eval: int = 24, max_len: int = 1024, eval_max_steps: int = 12, global_batch: int = 8,
         lr: float = 1e-3, **_: Any) -> Result:
     from actors.pipeline import collect
     from actors.report import run_stats
@@ -139,7 +139,7 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
         if ds == "partial":
             serving = {"prompt_tokens": trained["serving"]["prompt_tokens"],
                        "max_new_tokens": trained["serving"]["max_new_tokens"]}
-            curve = _stage(exp, "curve", lambda trained=trained: _curve(trained, base, steps["held-out-tasks"],
+            curve = _stage(exp, "curve", lambda trained=trained, serving=serving: _curve(trained, base, steps["held-out-tasks"],
                                                                         serving, global_batch))
 
     rows: list[dict[str, Any]] = []
@@ -159,7 +159,13 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
             exp.add_run(rid, exp.run_dir(rid), f"{tag} on {n} {split} tasks")
             acc = _stage(exp, f"steps-{tag}-{split}", lambda m=m, split=split: _steps(base, m["adapter"],
                                                                                       steps[split], serving))
-            rows.append({**row, **ep, "step": acc, "run": rid})
+            rows.append({**row, **ep, "step": acc, "run": rid,
+                         "train_steps": (m.get("train") or {}).get("steps")})
+    final = next((r for r in rows if r["dataset"] == "partial" and r["split"] == "held-out-tasks" and r.get("step")),
+                 None)
+    if final and curve and curve[-1]["step"] < final["train_steps"]:
+        curve = [*curve, {"step": final["train_steps"], "examples": final["train_steps"] * global_batch,
+                          **final["step"]}]
     for split, n in sizes.items():
         acc = {"n": len(steps[split]), "element": 1.0, "op": 1.0, "step_sr": 1.0, "note": "the steps are its own"}
         rows.append({"model": "teacher", "dataset": None, "split": split, "examples": None, "tasks_asked": n,
