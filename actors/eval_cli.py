@@ -16,7 +16,8 @@ def register(app: typer.Typer) -> None:
     def eval_(
         tasks: str = typer.Option("bookingarena-local", "--tasks", help="task set or file"),
         policy: str = typer.Option("student", "--policy", help="student (the only policy eval serves itself)"),
-        base_model: str = typer.Option(..., "--base-model", help="base model directory"),
+        base_model: str = typer.Option(..., "--base-model", help="base model directory, or a fetched model name "
+                                       "(smollm2-135m: rollwright model fetch)"),
         adapter: Optional[str] = typer.Option(None, "--adapter", help="LoRA adapter directory (from rollwright train)"),
         judge: list[str] = typer.Option(["oracle"], "--judge", help="judges, comma-separated or repeated (rule, "
                                         "oracle, llm, vlm)"),

@@ -19,7 +19,8 @@ def register(app: typer.Typer) -> None:
     @app.command("train")
     def train(
         run: str = typer.Argument(..., help="run folder holding RUN/examples/ (from `rollwright curate`)"),
-        base_model: str = typer.Option(..., "--base-model", help="local Hugging Face model directory, or a fetched model name (smollm2-135m)"),
+        base_model: str = typer.Option(..., "--base-model",
+                                       help="local Hugging Face model directory, or a fetched model name (smollm2-135m)"),
         out: Path = typer.Option(..., "--out", help="adapter folder to write"),
         workers: int = typer.Option(1, "--workers", help="Ray Train workers"),
         gpus_per_worker: float = typer.Option(0.0, "--gpus-per-worker", help="0 trains on CPU"),
