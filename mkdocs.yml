@@ -56,6 +56,7 @@ validation:
 nav:
   - Home: index.md
   - Quickstart: quickstart.md
+  - Your first hour: tutorial.md
   - Concepts:
       - concepts/index.md
       - The pipeline: concepts/pipeline.md
@@ -82,6 +83,7 @@ nav:
       - reference/index.md
       - CLI: reference/cli.md
       - Config file: reference/config.md
+      - What is built and what is not: reference/status.md
       - Python API:
           - webenv: reference/api/webenv.md
           - policies: reference/api/policies.md
