@@ -84,8 +84,9 @@ def _f(x: Any) -> str:
 
 
 def report_line(run: str) -> str:
-    """Writes RUN/report/ (report.build) and names it: the demo's last line."""
-    from report.build import build_report
+    """A forwarder for actors/demo.py, which still imports the line from here. The report is built by
+    report.build, a package above actors, so this is the one upward import left (KNOWN_UPWARD in
+    tests/rollwright/test_layers.py); it goes once the demo imports `report.build.report_line` itself."""
+    from report.build import report_line as line
 
-    rep = build_report(run)
-    return f"report           {rep.index} (open it in a browser; trajectories in viewer.html)"
+    return line(run)

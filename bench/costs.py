@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     n = args.tasks or (60 if args.full else 16)
     run = Run()
-    from bench.pipeline import _tasks, start_sites
+    from bench._sites_process import start_sites, tasks_at
     from cluster.costs import measure, save
     from rollwright.store import RunStore
     from tasks.files import write_task_file
@@ -126,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with tempfile.TemporaryDirectory(prefix="rw-costs-") as tmp:
             task_file = f"{tmp}/tasks.jsonl"
-            write_task_file(task_file, _tasks(f"generated:{n}:{args.seed}", info["port"])[:n])
+            write_task_file(task_file, tasks_at(f"generated:{n}:{args.seed}", info["port"])[:n])
             out = f"{tmp}/run"
             report, by_kind = episode_process(task_file, info, args.concurrency, args.max_steps, out)
             trajs = list(RunStore(out).iter_records("trajectories"))

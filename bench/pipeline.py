@@ -38,26 +38,10 @@ from typing import Any
 
 from bench._machine import Run, at_rest, target
 from bench._results import command, write_section
+from bench._sites_process import start_sites, tasks_at
 from bench.pipeline_memory import peak_collect_pss, per_episode_pss
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-# ---------------------------------------------------------------- sites in their own process
-def start_sites() -> tuple[subprocess.Popen, dict[str, Any]]:
-    code = ("import json,sys,time\nfrom sites.server import SitesServer\ns=SitesServer(port=0,oracle_port=0).start()\n"
-            "print(json.dumps({'port':s.port,'host_map':s.host_map(),'hosts':s.hosts(),'oracle_url':s.oracle_url}),"
-            "flush=True)\nsys.stdin.read()\n")
-    proc = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                            cwd=ROOT)
-    return proc, json.loads(proc.stdout.readline())
-
-
-def _tasks(spec: str, port: int) -> list[Any]:
-    from actors.resources import _with_port
-    from tasks.sets import load_tasks
-
-    return _with_port(load_tasks(spec, port=port), port)
 
 
 # ---------------------------------------------------------------- 1. Ray vs plain loop
@@ -261,7 +245,7 @@ def main(argv: list[str] | None = None) -> int:
     sps: list[dict[str, Any]] = []
     per = mem = None
     try:
-        tasks = _tasks(f"generated:{a.tasks}:3", info["port"])
+        tasks = tasks_at(f"generated:{a.tasks}:3", info["port"])
         if not a.memory_only:
             for c in levels:
                 sps.append(speed(tasks, info, c, a.max_steps, a.warm, baseline, a.rounds))
@@ -269,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
 
             ray.shutdown()
         if not a.skip_memory:
-            per = asyncio.run(per_episode_pss(info, [t.start_url for t in _tasks("generated:8:3", info["port"])], 8))
+            per = asyncio.run(per_episode_pss(info, [t.start_url for t in tasks_at("generated:8:3", info["port"])], 8))
             small = peak_collect_pss(a.small, info, 8)
             big = peak_collect_pss(a.big, info, 8)
             mem = {"small": small, "big": big, "ratio": big["peak_pss_mib"] / small["peak_pss_mib"]}

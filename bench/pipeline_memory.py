@@ -91,10 +91,10 @@ def peak_collect_pss(n: int, port_info: dict[str, Any], concurrency: int) -> dic
 
 def _child_collect(n: int, info: dict[str, Any], out: str, concurrency: int) -> None:
     from actors.pipeline import collect
-    from bench.pipeline import _tasks
+    from bench._sites_process import tasks_at
     from rollwright.config import CollectConfig
 
-    tasks = _tasks(f"generated:{n}:7", info["port"])[:n]
+    tasks = tasks_at(f"generated:{n}:7", info["port"])[:n]
     cfg = CollectConfig(tasks="bench", policy="bench.pipeline_memory:make_stop_policy", out=out, concurrency=concurrency,
                         per_pool=concurrency, max_steps=2, progress="off")
     s = collect(cfg, sites_info=info, tasks=tasks)

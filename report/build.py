@@ -128,6 +128,12 @@ def build_report(run: str, out: str | None = None, usd_per_mtok: float | None = 
     return Report(out_dir, index, viewer, counts, judged, wall, stu)
 
 
+def report_line(run: str) -> str:
+    """Writes RUN/report/ and names it: the demo's last line."""
+    rep = build_report(run)
+    return f"report           {rep.index} (open it in a browser; trajectories in viewer.html)"
+
+
 def _trained_on(summary: dict[str, Any]) -> set[str] | None:
     """The sites the run's student trained on, when its summary's `eval` section names them (demo, eval)."""
     names = (summary.get("eval") or {}).get("train_site_names")

@@ -44,7 +44,8 @@ from pathlib import Path
 from typing import Any
 
 from sites.catalog import site_by_name
-from sites.inventory_build import SITE_BIT, build_inventory, cached_inventory, norm
+from sites.geo import norm
+from sites.inventory_build import SITE_BIT, build_inventory, cached_inventory
 from sites.matching import itinerary as make_itinerary
 from sites.matching import listing_matches, sort_stays, trip_matches, window
 from sites.models import AMENITIES, Airport, BusTrip, City, Flight, Itinerary, Listing, RouteOption

@@ -16,21 +16,20 @@ bus_trips, route_options.
 from __future__ import annotations
 
 import json
-import math
 import random
-import re
 import sqlite3
 from datetime import date, timedelta
 from pathlib import Path
 
-from sites.catalog import SITES
+from sites.geo import norm, slugify
 from sites.geo_data import city_rows
 from sites.names import airline_table, hotel_name, rental_name
+from sites.specs import SITES
+from sites.transport_build import bus_rows, flight_rows, route_rows
 
 VERSION = 5
 HORIZON_DAYS = 400
 SITE_BIT = {s.name: 1 << i for i, s in enumerate(SITES)}
-ISLANDS = {"Honolulu", "Santorini", "Palma", "Reykjavik", "Bali"}
 
 _SCHEMA = """
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT);
@@ -57,25 +56,6 @@ CREATE TABLE route_options(id INTEGER PRIMARY KEY, origin_id INTEGER, dest_id IN
   distance_km INTEGER);
 CREATE INDEX routes_od ON route_options(origin_id, dest_id);
 """
-
-
-def norm(text: str) -> str:
-    """Alias key: lower case, accents and punctuation folded ("Zürich" -> "zurich", "D.C." -> "dc")."""
-    import unicodedata
-
-    t = unicodedata.normalize("NFKD", text).encode("ascii", "ignore").decode().lower()
-    t = re.sub(r"[.']", "", t)
-    return re.sub(r"[^a-z0-9]+", " ", t).strip()
-
-
-def slugify(text: str) -> str:
-    return norm(text).replace(" ", "-")
-
-
-def distance_km(a: dict, b: dict) -> float:
-    la1, lo1, la2, lo2 = map(math.radians, (a["lat"], a["lon"], b["lat"], b["lon"]))
-    h = math.sin((la2 - la1) / 2) ** 2 + math.cos(la1) * math.cos(la2) * math.sin((lo2 - lo1) / 2) ** 2
-    return 6371 * 2 * math.asin(math.sqrt(h))
 
 
 def _rng(seed: int, *keys: object) -> random.Random:
@@ -199,8 +179,6 @@ def _blocked(seed: int, pid: int, kind: str, days: list[str]) -> list[tuple]:
 
 def build_inventory(path: str | Path, seed: int = 0, today: date | None = None) -> None:
     """Write the inventory for (seed, today) to `path` (replacing any file there)."""
-    from sites.transport_build import bus_rows, flight_rows, route_rows
-
     today = today or date.today()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

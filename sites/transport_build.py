@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import random
 
-from sites.catalog import SITES
-from sites.inventory_build import ISLANDS, distance_km
+from sites.geo import ISLANDS, distance_km
 from sites.names import AIRLINES, REGION_OF_CONTINENT
+from sites.specs import SITES
 
 _HUBS = {"na": ["ORD", "DFW", "ATL", "DEN"], "eu": ["FRA", "AMS", "CDG", "LHR", "IST"], "asia": ["SIN", "HND", "HKG"],
          "me": ["DXB"], "oc": ["SYD"], "sa": ["GIG", "LIM"], "af": ["CAI", "CPT"]}

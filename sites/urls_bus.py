@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 from urllib.parse import urlencode
 
-from sites.inventory_build import slugify
+from sites.geo import slugify
 from sites.urlstate import BUS_SORTS, BadState, BusState, fmt_date, parse_date, to_int
 
 WINDOW_NAMES = ("morning", "afternoon", "evening", "night")

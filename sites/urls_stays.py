@@ -24,7 +24,7 @@ from functools import lru_cache
 from typing import Any
 from urllib.parse import urlencode
 
-from sites.inventory_build import slugify
+from sites.geo import slugify
 from sites.urlstate import STAY_SORTS, BadState, StayState, fmt_date, pack, parse_date, to_float, to_int, unpack
 
 AMENITY_IDS = {"wifi": "4", "kitchen": "8", "parking": "9", "pool": "7", "hot_tub": "25", "pet_friendly": "12",

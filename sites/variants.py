@@ -24,9 +24,10 @@ import random
 import re
 from functools import lru_cache
 
-from sites.catalog import FLIGHT_BASE, HOTEL_FILTERS, RENTAL_FILTERS, SiteSpec, Theme
 from sites.locales import LOCALES
-from sites.urls_stays import OpaqueStayUrls
+from sites.specs import FLIGHT_BASE, HOTEL_FILTERS, RENTAL_FILTERS, SiteSpec, Theme
+from sites.urls_stays import STAY_STYLES, OpaqueStayUrls
+from sites.variant_urls import bus_style, flight_style, stay_style
 from sites.variant_words import AMENITY_WORDS, BUS, COMMON, ENDINGS, FLIGHTS, STAYS, STEMS, TAGLINES
 
 _NAME = re.compile(r"^([a-z]+)-(\d+)-(\d+)$")
@@ -117,8 +118,6 @@ def variant(seed: int, index: int) -> SiteSpec:
                   cookie_rate=rng.choice([0.0, 0.5, 0.8, 1.0]), signin_nag=rng.random() < 0.4,
                   nag_rate=rng.choice([0.3, 0.6, 1.0]), bot_weight=rng.choice([0.5, 1.0, 1.0, 2.0, 3.0]),
                   stock=stock, variant=(seed, index))
-    from sites.variant_urls import bus_style, flight_style, stay_style
-
     if product == "stays":
         rentals = kind == "rentals"
         offered = RENTAL_FILTERS if rentals else HOTEL_FILTERS
@@ -137,8 +136,6 @@ def variant(seed: int, index: int) -> SiteSpec:
         constraints = frozenset({"location", "start_date", "end_date", "guests", "adults", "made_selection",
                                  "max_price"} | set(filters) | more)
         style = stay_style(rng, name, loc, rentals, constraints)
-        from sites.urls_stays import STAY_STYLES
-
         # a site asks each child's age only where its URLs carry the ages (its filter forms resend them)
         ages = "children" in more and rng.random() < 0.4 and bool(getattr(STAY_STYLES[style], "ages", "") or
                                                                  isinstance(STAY_STYLES[style], OpaqueStayUrls))

@@ -192,11 +192,19 @@ def register(app: typer.Typer) -> None:
         """
         import asyncio
 
+        from policies.client import ChatClient
+        from policies.errors import PolicyError
         from tasks.llm_run import run_llm_generation
 
+        day = _date(today) or dt.date.today()
+
+        async def generate() -> str:
+            async with ChatClient(llm_url, model=llm_model, max_retries=2) as client:
+                return await run_llm_generation(site, client, per_difficulty, out, day, rounds, examples,
+                                                llm_url=llm_url, client_errors=(PolicyError,))
+
         try:
-            summary = asyncio.run(run_llm_generation(site, llm_url, llm_model, per_difficulty, out,
-                                                     _date(today) or dt.date.today(), rounds, examples))
+            summary = asyncio.run(generate())
         except TaskError as e:
             _fail(str(e))
         typer.echo(summary)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import datetime as dt
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 from rollwright.schema import Task
 from tasks.errors import LLMTaskError, TaskError
@@ -31,35 +32,33 @@ def examples_from(path: Path) -> dict[str, list[str]]:
     return out
 
 
-async def run_llm_generation(site: str, llm_url: str, llm_model: str, per_difficulty: int, out: Path,
-                             today: dt.date, rounds: int = 3, examples: Path | None = None) -> str:
-    """Generate for each site, append to `out`, and return a one-paragraph summary."""
-    from policies.client import ChatClient
-    from policies.errors import PolicyError
+async def run_llm_generation(site: str, client: Any, per_difficulty: int, out: Path, today: dt.date,
+                             rounds: int = 3, examples: Path | None = None, *, llm_url: str,
+                             client_errors: tuple[type[Exception], ...] = ()) -> str:
+    """Generate for each site, append to `out`, and return a one-paragraph summary.
 
+    `client` (a policies.client.ChatClient) and the errors it raises come from the caller: tasks sits below
+    policies, so the command that stands on both opens the client, names its errors and closes it. Any of
+    `client_errors` stops the run as a TaskError naming the server (`llm_url`) and the site it failed on."""
     if per_difficulty < 1 or rounds < 1:
         raise TaskError("--per-difficulty and --rounds must be at least 1")
     shots = examples_from(examples) if examples else None
     tasks: list[Task] = load_task_file(out) if Path(out).exists() else []
-    client = ChatClient(llm_url, model=llm_model, max_retries=2)
     accepted, reasons, lines = 0, Counter(), []
-    try:
-        for s in sites_for(site):
-            existing = [t for t in tasks if t.site == s.host]
-            try:
-                rep = await llm_generate(client, s, today, {d: per_difficulty for d in ("easy", "medium", "hard")},
-                                         existing=existing, rounds=rounds, examples=shots)
-            except PolicyError as e:
-                raise TaskError(f"LLM server at {llm_url} failed for {s.name}: {e}") from None
-            known = {t.task_id for t in tasks}
-            new = [t for t in rep.accepted if t.task_id not in known]
-            tasks += new
-            write_task_file(out, tasks)
-            accepted += len(new)
-            reasons.update(r.split(":")[0] for _, r in rep.rejected)
-            lines.append(f"{s.name}: {len(new)} new, {len(rep.rejected)} rejected, {rep.replies} replies")
-    finally:
-        await client.aclose()
+    for s in sites_for(site):
+        existing = [t for t in tasks if t.site == s.host]
+        try:
+            rep = await llm_generate(client, s, today, {d: per_difficulty for d in ("easy", "medium", "hard")},
+                                     existing=existing, rounds=rounds, examples=shots)
+        except client_errors as e:
+            raise TaskError(f"LLM server at {llm_url} failed for {s.name}: {e}") from None
+        known = {t.task_id for t in tasks}
+        new = [t for t in rep.accepted if t.task_id not in known]
+        tasks += new
+        write_task_file(out, tasks)
+        accepted += len(new)
+        reasons.update(r.split(":")[0] for _, r in rep.rejected)
+        lines.append(f"{s.name}: {len(new)} new, {len(rep.rejected)} rejected, {rep.replies} replies")
     if accepted == 0 and reasons:
         top = ", ".join(f"{r} ({n})" for r, n in reasons.most_common(3))
         raise LLMTaskError(f"no task was accepted; most common reasons: {top}")
