@@ -32,8 +32,8 @@ import sys
 import tempfile
 import time
 
-from bench._machine import Run, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import target
 from judge.oracle import OracleJudge
 from judge.rule import RuleJudge
 from judge.scoring import VerdictCache
@@ -231,16 +231,14 @@ def report(syn: dict, real: dict, source: str) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("runs", nargs="*", help="run folders to read real steps from (default: collect one)")
     ap.add_argument("--per-site", type=int, default=None, help="tasks per site in the collected run (1)")
     ap.add_argument("--variants", type=int, default=None, help="variants (one task each) for (b) (20; --full: 60)")
     ap.add_argument("--variant-seed", type=int, default=None, help="seed of the variants (default: drawn now)")
-    ap.add_argument("--full", action="store_true", help="3 tasks per site (60 tasks), 60 variants")
-    ap.add_argument("--no-write", action="store_true")
-    a = ap.parse_args(argv)
-    clock = Run()
+
+
+def _measure(a: argparse.Namespace) -> str:
     per_site = a.per_site or (3 if a.full else 1)
     n_var = a.variants if a.variants is not None else (60 if a.full else 20)
     seed, drawn = (a.variant_seed, False) if a.variant_seed is not None else (draw_seed(), True)
@@ -258,10 +256,11 @@ def main(argv: list[str]) -> int:
         var, wall = variant_runs(seed, n_var)
         body += "\n" + "\n".join(side_by_side(real, var, seed, drawn)) + \
             f"\n- (b) collected in this process in {wall:.0f} s (teacher errors off, one task per variant)"
-    print(body)
-    if not a.no_write:
-        write_section("judge", body, command("bench.judge", argv), clock)
-    return 0
+    return body
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("judge", __doc__, argv, _options, _measure, full="3 tasks per site (60 tasks), 60 variants")
 
 
 if __name__ == "__main__":

@@ -36,8 +36,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from bench._machine import Run, at_rest, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import at_rest, target
 from bench._sites_process import start_sites, tasks_at
 from bench.pipeline_memory import peak_collect_pss, per_episode_pss
 
@@ -214,8 +214,7 @@ def report(a: argparse.Namespace, sps: list[dict[str, Any]], per: dict[str, Any]
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--tasks", type=int, default=None, help="generated tasks per timed run (12; --full: 24)")
     ap.add_argument("--warm", type=int, default=None, help="tasks in Ray's warm-up run (default: --concurrency)")
     ap.add_argument("--concurrency", default="4,8", help="concurrency levels, comma-separated (4,8)")
@@ -226,18 +225,17 @@ def main(argv: list[str] | None = None) -> int:
                     help="times the plain, Ray, Ray, plain sequence runs per level (1; --full: 2)")
     ap.add_argument("--big", type=int, default=None, help="tasks in the bigger memory run (150; --full: 1000)")
     ap.add_argument("--small", type=int, default=None, help="tasks in the smaller memory run (50; --full: 100)")
-    ap.add_argument("--full", action="store_true")
     ap.add_argument("--skip-memory", action="store_true")
     ap.add_argument("--memory-only", action="store_true")
-    ap.add_argument("--no-write", action="store_true")
-    a = ap.parse_args(argv)
+
+
+def _measure(a: argparse.Namespace) -> str:
     a.tasks = a.tasks or (24 if a.full else 12)
     a.rounds = max(a.rounds, 2 if a.full else 1)
     a.big = a.big or (1000 if a.full else 150)
     a.small = a.small or (100 if a.full else 50)
     levels = [int(x) for x in str(a.concurrency).split(",") if x.strip()]
     a.warm = a.warm or max(levels)
-    clock = Run()
     os.chdir(ROOT)
     baseline = Baseline(a.baseline) if a.baseline else None
     a.baseline_rev = baseline.rev if baseline else None
@@ -263,11 +261,11 @@ def main(argv: list[str] | None = None) -> int:
         sites.wait(timeout=10)
         if baseline is not None:
             baseline.close()
-    body = report(a, sps, per, mem)
-    print(body)
-    if not a.no_write:
-        write_section("pipeline", body, command("bench.pipeline", argv), clock)
-    return 0
+    return report(a, sps, per, mem)
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("pipeline", __doc__, argv, _options, _measure)
 
 
 if __name__ == "__main__":

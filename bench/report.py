@@ -25,8 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench._machine import Run, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import target
 
 OPEN_BUDGET_S = 2.0
 
@@ -142,21 +142,20 @@ def run(n: int, small: int, tree_lines: int) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--n", type=int, default=10000)
     ap.add_argument("--small", type=int, default=1000)
     ap.add_argument("--tree-lines", type=int, default=120)
-    ap.add_argument("--full", action="store_true", help="the same size (kept for `python -m bench --full`)")
-    ap.add_argument("--no-write", action="store_true")
-    a = ap.parse_args(argv)
+
+
+def _measure(a: argparse.Namespace) -> str:
     os.environ.setdefault("MPLBACKEND", "Agg")
-    clock = Run()
-    body = run(a.n, a.small, a.tree_lines)
-    print(body)
-    if not a.no_write:
-        write_section("report", body, command("bench.report", argv), clock)
-    return 0
+    return run(a.n, a.small, a.tree_lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("report", __doc__, argv, _options, _measure,
+                      full="the same size (kept for `python -m bench --full`)")
 
 
 if __name__ == "__main__":

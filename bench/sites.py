@@ -27,8 +27,8 @@ from pathlib import Path
 
 import httpx
 
-from bench._machine import Run, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import target
 from sites.catalog import SITES
 from sites.inventory_build import build_inventory
 
@@ -194,16 +194,14 @@ def inventory_counts(path: Path) -> str:
         return ", ".join(f"{db.execute(f'select count(*) from {t}').fetchone()[0]:,} {t}" for t in tables)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--rounds", type=int, default=None, help="warm rounds over every page (3; --full: 10)")
     ap.add_argument("--variants", type=int, default=None, help="variants whose pages are timed (20; --full: 50)")
     ap.add_argument("--variant-seed", type=int, default=None, help="their seed (default: drawn now)")
-    ap.add_argument("--full", action="store_true")
-    ap.add_argument("--no-write", action="store_true")
-    args = ap.parse_args(argv)
+
+
+def _measure(args: argparse.Namespace) -> str:
     rounds = args.rounds or (10 if args.full else 3)
-    clock = Run()
     from sites.app import build_sites_app
     from sites.server import SitesServer
 
@@ -258,11 +256,11 @@ def main(argv: list[str] | None = None) -> int:
 
         seed = args.variant_seed if args.variant_seed is not None else secrets.randbelow(10**6)
         lines += variant_lines(TODAY, n_var, seed, rounds, warm)
-    body = "\n".join(lines)
-    print(body)
-    if not args.no_write:
-        write_section("sites", body, command("bench.sites", argv), clock)
-    return 0
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("sites", __doc__, argv, _options, _measure)
 
 
 if __name__ == "__main__":

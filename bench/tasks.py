@@ -15,8 +15,8 @@ import sys
 import time
 from collections import Counter
 
-from bench._machine import Run, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import target
 
 BUDGET_S = 60.0
 
@@ -80,19 +80,14 @@ def run(n: int, today: dt.date) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--n", type=int, default=10000)
     ap.add_argument("--today", default="2027-01-10")
-    ap.add_argument("--full", action="store_true", help="the same size (kept for `python -m bench --full`)")
-    ap.add_argument("--no-write", action="store_true")
-    a = ap.parse_args(argv)
-    clock = Run()
-    body = run(a.n, dt.date.fromisoformat(a.today))
-    print(body)
-    if not a.no_write:
-        write_section("tasks", body, command("bench.tasks", argv), clock)
-    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("tasks", __doc__, argv, _options, lambda a: run(a.n, dt.date.fromisoformat(a.today)),
+                      full="the same size (kept for `python -m bench --full`)")
 
 
 if __name__ == "__main__":

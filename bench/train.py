@@ -25,8 +25,8 @@ import sys
 import tempfile
 import time
 
-from bench._machine import Run, target
-from bench._results import command, write_section
+from bench._entry import bench_main
+from bench._machine import target
 
 NOTE = ("- reading: Ray Data tokenizes in its own processes while the worker trains (the plain loop tokenizes "
         "inline); 1 -> 2 workers can gain at most what the machine's cores have spare (see the load above), and "
@@ -162,20 +162,15 @@ def run(n_examples: int, hidden: int, layers: int) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m bench.train")
+def _options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--examples", type=int, default=None, help="examples, 16 per step (48; --full: 128)")
-    ap.add_argument("--full", action="store_true")
     ap.add_argument("--hidden", type=int, default=256)
     ap.add_argument("--layers", type=int, default=4)
-    ap.add_argument("--no-write", action="store_true")
-    args = ap.parse_args(argv)
-    clock = Run()
-    body = run(args.examples or (128 if args.full else 48), args.hidden, args.layers)
-    print(body)
-    if not args.no_write:
-        write_section("train", body, command("bench.train", argv), clock)
-    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main("train", __doc__, argv, _options,
+                      lambda a: run(a.examples or (128 if a.full else 48), a.hidden, a.layers))
 
 
 if __name__ == "__main__":
