@@ -10,22 +10,12 @@ webenv's BrowserCrashed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from rollwright.schema import Tab
 from webenv.actions import Click, Type
 from webenv.errors import BrowserCrashed  # noqa: F401 - re-exported: the crash the loop lets through
+from webenv.observation import Observation
 
-
-@dataclass
-class Obs:
-    url: str
-    title: str
-    tabs: list[Tab] = field(default_factory=list)
-    axtree: str = ""
-    screenshot: bytes | None = None
-    action_error: str | None = None
-    error: str | None = None
+Obs = Observation  # the name the teacher and preflight tests import; the real record, so the double cannot drift
 
 
 PAGES = {
@@ -47,19 +37,19 @@ class MemorySession:
         self.actions: list[str] = []
         self.observed = 0
 
-    def _obs(self, screenshot) -> Obs:
+    def _obs(self, screenshot) -> Observation:
         self.observed += 1
         title, tree = PAGES[self.url]
         q = self.query or ""
-        return Obs(url=self.url + (f"?q={q}" if "search" in self.url else ""), title=title.format(q=q),
+        return Observation(url=self.url + (f"?q={q}" if "search" in self.url else ""), title=title.format(q=q),
                    tabs=[Tab(title=title.format(q=q), url=self.url, active=True)],
                    axtree=tree.format(q=q, g=self.guests),
                    screenshot=(b"\x89PNG shot of " + self.url.encode()) if screenshot else None)
 
-    async def observe(self, screenshot: str | None = None) -> Obs:
+    async def observe(self, screenshot: str | None = None) -> Observation:
         return self._obs(screenshot)
 
-    async def step(self, action, *, screenshot: str | None = None) -> Obs:
+    async def step(self, action, *, screenshot: str | None = None) -> Observation:
         self.actions.append(str(action))
         ids = {line.split("]")[0][1:] for line in PAGES[self.url][1].splitlines()}
         error = None
