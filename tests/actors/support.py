@@ -13,19 +13,16 @@ from __future__ import annotations
 
 import os
 import re
-import threading
-import time
 from pathlib import Path
 from typing import Any
 
-import uvicorn
 from starlette.applications import Starlette
 from starlette.requests import Request
 from starlette.responses import HTMLResponse
 from starlette.routing import Route
 
 from rollwright.schema import Task
-from tests.support.scripted_llm import free_port
+from tests.support.thread_server import ThreadServer
 
 HOST = "walk.test"
 
@@ -46,20 +43,15 @@ def _bot(request: Request) -> HTMLResponse:
 
 class WalkSite:
     def __init__(self) -> None:
-        self.port = free_port()
-        app = Starlette(routes=[Route("/", _page), Route("/p/{n:int}", _page), Route("/bot", _bot)])
-        self._server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="error"))
-        self._thread = threading.Thread(target=self._server.run, daemon=True)
+        self._http = ThreadServer(Starlette(routes=[Route("/", _page), Route("/p/{n:int}", _page), Route("/bot", _bot)]))
+        self.port = self._http.port
 
     def start(self) -> WalkSite:
-        self._thread.start()
-        while not self._server.started:
-            time.sleep(0.02)
+        self._http.start()
         return self
 
     def stop(self) -> None:
-        self._server.should_exit = True
-        self._thread.join(timeout=10)
+        self._http.stop()
 
     def info(self) -> dict[str, Any]:
         return {"port": self.port, "host_map": {HOST: "127.0.0.1"}, "hosts": [HOST], "oracle_url": None}

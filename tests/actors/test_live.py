@@ -47,15 +47,13 @@ class Odd:
     page load 429 (Retry-After: 1) and serves after; checkpoint.example.com is only ever a bot check."""
 
     def __init__(self) -> None:
-        import threading
         import time
 
-        import uvicorn
         from starlette.applications import Starlette
         from starlette.responses import HTMLResponse
         from starlette.routing import Route
 
-        from tests.support.scripted_llm import free_port
+        from tests.support.thread_server import ThreadServer
 
         self.loads: list[tuple[float, int]] = []  # (when, status) of busy's page loads
 
@@ -70,17 +68,12 @@ class Odd:
                 return HTMLResponse("", status_code=429, headers={"Retry-After": "1"})
             return HTMLResponse("<title>Busy hotel</title><h1>Rooms in Lisbon</h1><p>Three rooms left.</p>")
 
-        self.port = free_port()
-        app_ = Starlette(routes=[Route("/", page)])
-        self._server = uvicorn.Server(uvicorn.Config(app_, host="127.0.0.1", port=self.port, log_level="error"))
-        self._thread = threading.Thread(target=self._server.run, daemon=True)
-        self._thread.start()
-        while not self._server.started:
-            time.sleep(0.02)
+        self._http = ThreadServer(Starlette(routes=[Route("/", page)]))
+        self.port = self._http.port
+        self._http.start()
 
     def close(self) -> None:
-        self._server.should_exit = True
-        self._thread.join(timeout=10)
+        self._http.stop()
 
 
 # the scripted teacher gives up at once on a page it cannot use: an episode that ends on a bot check is

@@ -10,17 +10,15 @@ Paths: /page (a small page with an image: one page load, one subresource), /slow
 from __future__ import annotations
 
 import asyncio
-import threading
 import time
 from dataclasses import dataclass
 
-import uvicorn
 from starlette.applications import Starlette
 from starlette.requests import Request
 from starlette.responses import HTMLResponse, Response
 from starlette.routing import Route
 
-from tests.support.scripted_llm import free_port
+from tests.support.thread_server import ThreadServer
 
 
 @dataclass
@@ -35,7 +33,6 @@ class Hit:
 
 class PoliteSite:
     def __init__(self, planted: dict[str, tuple[int, str]] | None = None) -> None:
-        self.port = free_port()
         self.hits: list[Hit] = []
         self.inflight = 0
         self.max_inflight = 0
@@ -43,18 +40,15 @@ class PoliteSite:
         app = Starlette(routes=[Route("/page", self._page), Route("/slow", self._slow), Route("/busy", self._busy),
                                 Route("/oops", self._oops), Route("/pixel.png", self._pixel),
                                 Route("/plant/{name}", self._plant)])
-        self._server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="error"))
-        self._thread = threading.Thread(target=self._server.run, daemon=True)
+        self._http = ThreadServer(app)
+        self.port = self._http.port
 
     def start(self) -> PoliteSite:
-        self._thread.start()
-        while not self._server.started:
-            time.sleep(0.02)
+        self._http.start()
         return self
 
     def stop(self) -> None:
-        self._server.should_exit = True
-        self._thread.join(timeout=10)
+        self._http.stop()
 
     def url(self, path: str, host: str = "site-a.test") -> str:
         return f"http://{host}:{self.port}{path}"
