@@ -162,8 +162,10 @@ def register(app: typer.Typer) -> None:
         for value in (train_set, eval_set):  # one clear line before Ray, Chromium or a model start
             _run_guarded(parse_site_set, value)
         quiet_env()
+        from report.build import report_line
+
         _run_guarded(run_demo, out=out, n_tasks=tasks, concurrency=concurrency, train=train, eval_tasks=eval_tasks,
-                     train_sites=train_set, eval_sites=eval_set)
+                     train_sites=train_set, eval_sites=eval_set, report=report_line)
 
     @app.command("submit", context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
     def submit(

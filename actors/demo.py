@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import datetime as dt
 import time
+from collections.abc import Callable
 from typing import Any
 
 import typer
@@ -99,9 +100,11 @@ def student_lines(student: dict[str, Any]) -> list[str]:
 
 def run_demo(out: str | None = None, n_tasks: int = 16, concurrency: int = 4, train: bool = True,
              policy: str = "scripted", eval_tasks: int = 4, train_sites: str = "all",
-             eval_sites: str = "bookingarena-local") -> dict[str, Any]:
+             eval_sites: str = "bookingarena-local", report: Callable[[str], str] | None = None) -> dict[str, Any]:
+    """`report(out)` builds the run's report and returns the screen's line for it; the command passes
+    report.build's (the report package sits above actors, so this module does not import it)."""
     from actors.pipeline import collect
-    from actors.report import format_stats, report_line, run_stats
+    from actors.report import format_stats, run_stats
     from actors.runtime import init_ray
     from actors.site_sets import parse_site_set, training_tasks
 
@@ -125,7 +128,8 @@ def run_demo(out: str | None = None, n_tasks: int = 16, concurrency: int = 4, tr
               f"collect          {collected['steps_per_s']} steps/s over {collected['wall_s']}s"]
     screen += student_lines(student)
     screen.append(f"time             {time.monotonic() - t0:.0f}s")
-    screen.append(report_line(out))
+    if report is not None:
+        screen.append(report(out))
     typer.echo("\n".join(screen))
     return {"collect": collected, "student": student, "stats": stats}
 

@@ -81,12 +81,3 @@ def site_table(judged: dict[str, Any], judge: str, sites: dict[str, Any] | None 
 
 def _f(x: Any) -> str:
     return "-" if x is None else f"{x:.3f}"
-
-
-def report_line(run: str) -> str:
-    """A forwarder for actors/demo.py, which still imports the line from here. The report is built by
-    report.build, a package above actors, so this is the one upward import left (KNOWN_UPWARD in
-    tests/rollwright/test_layers.py); it goes once the demo imports `report.build.report_line` itself."""
-    from report.build import report_line as line
-
-    return line(run)

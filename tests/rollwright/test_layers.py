@@ -25,10 +25,7 @@ LAYERS = (("rollwright",), ("webenv", "sites", "tasks"), ("policies", "judge"), 
           ("report",), ("<cli>",), ("bench",))
 RANK = {pkg: i for i, layer in enumerate(LAYERS) for pkg in layer}
 # upward imports known and waiting on a file outside this change, each with the way out
-KNOWN_UPWARD = {
-    ("actors.report", "report.build"): "actors/demo.py imports report_line from actors.report; once it imports "
-                                       "report.build.report_line, drop the forwarder and this entry",
-}
+KNOWN_UPWARD: dict[tuple[str, str], str] = {}
 
 
 def imported_modules(package: str) -> list[tuple[str, str]]:
