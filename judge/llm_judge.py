@@ -7,6 +7,12 @@ reasons first and then writes one JSON object keyed by constraint name with
 `ground_truth`, `agent_state` and `matching`. `judge.answer` reads it
 leniently. An unreadable answer is asked again (bounded); a judge that still
 fails, or whose server fails, gives an `unjudged` verdict.
+
+The user message ends with the answer's shape (the constraint names, a JSON
+skeleton), after the page: a small model continues whatever it read last,
+and SmolLM2-135M, given the page last, copied the tree instead of judging it
+(bench/RESULTS.md, issue 22 item 5). The re-ask repeats the question with the
+note instead of replaying the bad answer, which such a model only continues.
 """
 
 from __future__ import annotations
@@ -53,7 +59,22 @@ def judge_messages(task: Task, step: Step, history: list[Step], inputs: JudgeInp
         parts.append(f"ACCESSIBILITY TREE OF THE CURRENT PAGE:\n{fit_tree(step.axtree, tree_budget_tokens)}")
     if inputs.screenshot:
         parts.append("A screenshot of the current page is attached.")
+    parts.append(answer_shape(task))
     return [{"role": "system", "content": JUDGE_SYSTEM}, {"role": "user", "content": "\n\n".join(parts)}]
+
+
+def answer_shape(task: Task) -> str:
+    skeleton = ", ".join(f"{json.dumps(c.name)}: {{\"ground_truth\": {json.dumps(c.value)}, \"agent_state\": ..., "
+                         f"\"matching\": true or false}}" for c in task.constraints)
+    names = ", ".join(c.name for c in task.constraints)
+    return (f"YOUR ANSWER: judge each constraint ({names}) against the page above. Reason in a few sentences, "
+            f"then write the JSON object:\n{{{skeleton}}}")
+
+
+def retry_messages(messages: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The first question again with RETRY_NOTE appended to its last user message."""
+    *head, last = messages
+    return [*head, {**last, "content": f"{last['content']}\n\n{RETRY_NOTE}"}]
 
 
 class LLMJudge(Judge):
@@ -71,7 +92,8 @@ class LLMJudge(Judge):
 
         if self.inputs.screenshot and not step.screenshot:
             return unjudged(self.name, step, "the step has no screenshot", task.constraints)
-        messages = judge_messages(task, step, history, self.inputs)
+        first = judge_messages(task, step, history, self.inputs)
+        messages = first
         images = [step.screenshot] if self.inputs.screenshot and step.screenshot else None
         last_error = ""
         for _ in range(self.retries + 1):
@@ -84,6 +106,6 @@ class LLMJudge(Judge):
                 return verdict(self.name, step, read_answer(res.text, task.constraints))
             except AnswerUnparseable as e:
                 last_error = str(e)
-                messages = [*messages, {"role": "assistant", "content": res.text}, {"role": "user", "content": RETRY_NOTE}]
+                messages = retry_messages(first)
         return unjudged(self.name, step, f"unreadable judge answer after {self.retries + 1} tries: {last_error}",
                         task.constraints)

@@ -39,16 +39,16 @@ def test_a_roomy_context_keeps_everything_and_a_tight_one_drops_demos_first():
     budget, variant = roomy.plan(TASK, OBS, HISTORY)[0]
     assert variant == {"n_demos": 3, "max_reasonings": 3} and budget > count(TREE)  # the whole tree fits
     msgs = roomy.messages(TASK, OBS, HISTORY, budget, **variant)
-    assert TREE in msgs[1]["content"] and "reasoning: reason 5" in msgs[1]["content"]
-    assert "reasoning: reason 2" not in msgs[1]["content"]  # only the last 3 reasonings; every action listed
-    assert "1. click [0]" in msgs[1]["content"]
+    assert TREE in msgs[-1]["content"] and "reasoning: reason 5" in msgs[-1]["content"]
+    assert "reasoning: reason 2" not in msgs[-1]["content"]  # only the last 3 reasonings; every action listed
+    assert "1. click [0]" in msgs[-1]["content"]
 
     tight = LLMTeacher(client, context_tokens=2600, max_tokens=256)
     budget, variant = tight.plan(TASK, OBS, HISTORY)[0]
     assert variant["n_demos"] < 3 and budget >= MIN_TREE_TOKENS
     msgs = tight.messages(TASK, OBS, HISTORY, budget, **variant)
     assert prompt_tokens(msgs) + 256 <= 2600  # the whole request fits the context
-    assert "lines cut ..." in msgs[1]["content"]
+    assert "lines cut ..." in msgs[-1]["content"]
 
 
 async def test_context_exceeded_from_the_server_is_retried_once_with_less():
