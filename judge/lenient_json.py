@@ -131,6 +131,8 @@ def _closed(text: str) -> tuple[int, str] | None:
     if not stack:
         return None
     body = text[start:str_at] if in_str else text[start:]
+    if not in_str:  # a bare value the cut went through (`true or`, `12`): it may have been longer
+        body = re.sub(r'([{,]\s*"(?:\\.|[^"\\])*"\s*:\s*)[^\s,{}\[\]"][^,{}\[\]"]*$', r"\1", body)
     while True:  # drop what cannot stand: a trailing comma, a key without its value
         stripped = re.sub(r'(?:,|\s)+$', "", body)
         stripped = re.sub(r'[{,]\s*"(?:\\.|[^"\\])*"\s*:?\s*$', lambda m: m.group(0)[0], stripped)

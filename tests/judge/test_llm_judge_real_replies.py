@@ -92,3 +92,19 @@ def test_an_object_closed_early_and_then_cut_keeps_every_entry():
     cut = CLOSED_EARLY[:CLOSED_EARLY.index('"agent_state": "Kyoto",\n    "matching": true or false},\n  "adults"') + 20]
     data = loads_lenient(cut)
     assert list(data) == ["location", "start_date", "end_date", "adults"] and data["adults"] == {"ground_truth": 2}
+
+
+# max_tokens 128 on the first step of a scripted run: cut inside a copied placeholder, in the third entry.
+CUT_IN_A_VALUE = (
+    'The JSON object is:\n{\n  "location": {\n    "ground_truth": "Kyoto",\n    "agent_state": "Kyoto",\n'
+    '    "matching": true or false},\n    "start_date": {\n      "ground_truth": "2027-03-08",\n'
+    '      "agent_state": "Kyoto",\n      "matching": true or false},\n    "end_date": {\n'
+    '      "ground_truth": "2027-03-11",\n      "agent_state": "Kyoto",\n      "matching": true or')
+
+
+def test_a_cut_through_a_bare_value_drops_that_value_not_the_answer():
+    data = loads_lenient(CUT_IN_A_VALUE)  # before: the last inner object alone, which names no constraint
+    assert list(data) == ["location", "start_date", "end_date"]
+    assert data["end_date"] == {"ground_truth": "2027-03-11", "agent_state": "Kyoto"}
+    assert loads_lenient('{"a": 1, "b": 12') == {"a": 1}  # 12 may have been 120
+    assert loads_lenient('{"a": 1, "b": true,\n "c') == {"a": 1, "b": True}  # a value before a comma is whole
