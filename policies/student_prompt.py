@@ -112,12 +112,13 @@ class PromptFit:
     The same inputs give the same string wherever it runs: the cut always starts from the prompt's own
     tree (never from an earlier cut of it), and each retry shrinks the budget by a fixed rule."""
 
-    def __init__(self, prompt_tokens: int, count: Counter, render: Callable[[str], str]):
-        self.prompt_tokens, self.count, self.render = prompt_tokens, count, render
+    def __init__(self, prompt_tokens: int, count: Counter, render: Callable[[str], str], rank: bool = True):
+        self.prompt_tokens, self.count, self.render, self.rank = prompt_tokens, count, render, rank
 
     @classmethod
-    def for_tokenizer(cls, tokenizer: Any, prompt_tokens: int) -> PromptFit:
-        return cls(prompt_tokens, tokenizer_counter(tokenizer), lambda user: render_prompt(tokenizer, user))
+    def for_tokenizer(cls, tokenizer: Any, prompt_tokens: int, rank: bool = True) -> PromptFit:
+        """`rank=False`: the tree cut in page order, as before the task ranked it (a benchmark's baseline)."""
+        return cls(prompt_tokens, tokenizer_counter(tokenizer), lambda user: render_prompt(tokenizer, user), rank)
 
     @classmethod
     def by_chars(cls, prompt_tokens: int) -> PromptFit:
@@ -135,7 +136,7 @@ class PromptFit:
         if over <= 0 or cut < 0:
             return user_text
         head, tree = user_text[: cut + len(TREE_HEADER)], user_text[cut + len(TREE_HEADER):]
-        query = task_of(user_text)
+        query = task_of(user_text) if self.rank else None
         budget = self.count(tree) - over - 8
         text = head
         for i in range(8):

@@ -39,12 +39,15 @@ class Recall:
         return self.kept / self.steps if self.steps else None
 
 
-def element_recall(pairs: Iterable[tuple[str, str]], fit: PromptFit) -> Recall:
-    """Share of (prompt, action) pairs whose acted-on element is still in the prompt after `fit`."""
+def element_recall(pairs: Iterable[tuple[str, str] | tuple[str, str, str]], fit: PromptFit) -> Recall:
+    """Share of (prompt, action) pairs whose acted-on element is still in the prompt after `fit`.
+
+    A triple (prompt, action, tree) counts a step when the page's own tree showed the element, so what
+    the prompt's first cut (student_user_text's) dropped counts as lost too."""
     kept = steps = 0
-    for prompt, action in pairs:
+    for prompt, action, *tree in pairs:
         element = acted_id(action)
-        if element is None or not shows(prompt, element):
+        if element is None or not shows(TREE_HEADER + (tree[0] if tree else prompt), element):
             continue
         steps += 1
         kept += shows(fit.fit(prompt), element)

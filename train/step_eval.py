@@ -21,7 +21,7 @@ from typing import Any
 
 from policies.errors import ParseError
 from policies.parsing import parse_reply
-from policies.student_prompt import PromptFit, render_prompt, student_user_text
+from policies.student_prompt import TREE_HEADER, PromptFit, render_prompt, student_user_text
 from train.prompt_recall import acted_id, shows
 from webenv.actions import ActionParseError, parse_action
 
@@ -32,6 +32,7 @@ class HeldOutStep:
     t: int
     prompt: str  # the student's user text before the fit, as the curator writes it
     action: str  # the teacher's action
+    tree: str = ""  # the page's whole tree, before any cut
 
 
 def held_out_steps(runs: Iterable[str], limit: int | None = None) -> list[HeldOutStep]:
@@ -48,7 +49,7 @@ def held_out_steps(runs: Iterable[str], limit: int | None = None) -> list[HeldOu
                 if not s.action:
                     continue
                 mine.append(HeldOutStep(traj.traj_id, s.t, student_user_text(traj.task.intent, done, s.url, s.axtree),
-                                        s.action))
+                                        s.action, s.axtree))
                 done.append(s.action)
             per_traj.append(mine)
     out: list[HeldOutStep] = []
@@ -83,14 +84,16 @@ class StepScores:
     element: int = 0
     op: int = 0
     step_sr: int = 0
-    element_shown: int = 0  # steps whose teacher element survived the prompt's cut (the ceiling)
+    element_steps: int = 0  # steps whose teacher action names an element of the page
+    element_shown: int = 0  # of those, the ones whose element survived the prompt's cut (the ceiling)
 
     def figures(self) -> dict[str, Any]:
         def rate(k: int) -> float | None:
             return round(k / self.n, 4) if self.n else None
 
         return {"n": self.n, "parsed": rate(self.parsed), "element": rate(self.element), "op": rate(self.op),
-                "step_sr": rate(self.step_sr), "element_recall": rate(self.element_shown)}
+                "step_sr": rate(self.step_sr),
+                "element_recall": round(self.element_shown / self.element_steps, 4) if self.element_steps else None}
 
 
 def judge_step(gold: str, reply: str) -> tuple[bool, bool, bool]:
@@ -123,7 +126,9 @@ def score_steps(model: Any, tokenizer: Any, steps: list[HeldOutStep], *, prompt_
         scores.element += element
         scores.op += op
         scores.step_sr += element and op
-        scores.element_shown += el is None or shows(prompt, el)
+        if el is not None and shows(TREE_HEADER + st.tree, el):
+            scores.element_steps += 1
+            scores.element_shown += shows(prompt, el)
     return scores
 
 
