@@ -153,14 +153,18 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
                 rows.append({**row, "sr": None, "csr": None, "n": 0, "errors": {}, "step": None, "note": m["note"]})
                 continue
             tag = "base" if m["model"] == "base" else m["dataset"]
+            acc = _stage(exp, f"steps-{tag}-{split}", lambda m=m, split=split: _steps(base, m["adapter"],
+                                                                                      steps[split], serving))
+            extra = {"step": acc, "train_steps": (m.get("train") or {}).get("steps")}
+            if n == 0:  # --other-tasks 0: this student is scored on held-out steps only
+                rows.append({**row, **extra, "sr": None, "csr": None, "n": 0, "errors": {}, "run": None,
+                             "note": "episodes not run (--other-tasks 0); step accuracy only"})
+                continue
             rid = f"eval-{tag}-{split}"
             ep = _stage(exp, rid, lambda m=m, split=split, n=n, rid=rid: _eval(exp, rid, base, m["adapter"], split,
                                                                               n, concurrency, eval_max_steps, serving))
             exp.add_run(rid, exp.run_dir(rid), f"{tag} on {n} {split} tasks")
-            acc = _stage(exp, f"steps-{tag}-{split}", lambda m=m, split=split: _steps(base, m["adapter"],
-                                                                                      steps[split], serving))
-            rows.append({**row, **ep, "step": acc, "run": rid,
-                         "train_steps": (m.get("train") or {}).get("steps")})
+            rows.append({**row, **ep, **extra, "run": rid})
     final = next((r for r in rows if r["dataset"] == "partial" and r["split"] == "held-out-tasks" and r.get("step")),
                  None)
     if final and curve and curve[-1]["step"] < final["train_steps"]:
