@@ -3,6 +3,7 @@
     http://h1:8000/v1,http://h2:8000/v1[;model=NAME]    servers that already run (model found via /v1/models if omitted)
     vllm:MODEL[;tp=N][;lora=NAME=PATH][;max_model_len=N][;replicas=N][;gpu_memory_utilization=F]
     hf:PATH[;device=cpu][;max_model_len=N][;replicas=N]  `transformers serve` on a local model directory
+    hf:NAME[;...]                                        the same on a fetched model (`rollwright model fetch NAME`)
 
 A launchable spec (`VllmSpec`, `HfServeSpec`) knows its command line; the
 process itself is run by `policies.server.ServerProcess`. Servers bind to
@@ -173,7 +174,13 @@ def _parse(text: str) -> TeacherSpec:
         return VllmSpec(model=target.strip(), tensor_parallel_size=one.get("tp", 1), lora_modules=loras,
                         max_model_len=one.get("max_model_len"), replicas=one.get("replicas", 1),
                         gpu_memory_utilization=one.get("gpu_memory_utilization"))
-    path = Path(target.strip()).expanduser()
+    from rollwright.models import ModelError, resolve_model
+
+    try:
+        target = resolve_model(target.strip())  # a model name (smollm2-135m) -> its cached folder
+    except ModelError as e:
+        raise SpecError(str(e)) from None
+    path = Path(target).expanduser()
     if not (path / "config.json").exists():
         raise SpecError(f"hf spec: {str(path)!r} is not a model directory (no config.json)")
     return HfServeSpec(path=str(path.resolve()), device=one.get("device", "cpu"),
