@@ -14,6 +14,8 @@ Variants real models write, and that we accept:
 - single backticks around the action after the phrase, or the action bare on
   the line after the phrase;
 - extra text after the action (ignored);
+- a click or hover followed by the element's tree line copied in
+  (`click [32] [button] [Search]` is `click [32]`): a small model copies it;
 - no phrase at all, when the reply holds exactly one action: one fenced block,
   or one line that is an action by itself.
 
@@ -63,6 +65,20 @@ def _fenced_blocks(text: str) -> list[tuple[int, int, str]]:
     return blocks
 
 
+_COPIED_LINE = re.compile(r"^\s*(click|hover)\s*(\[[^\]\n]+\])(?:\s*\[[^\]\n]*\])+\s*$")
+
+
+def _action(text: str) -> Action:
+    """parse_action, taking `click [id] [role] [name]...` (the tree line copied in) as `click [id]`."""
+    try:
+        return parse_action(text)
+    except ActionParseError:
+        m = _COPIED_LINE.match(text)
+        if m is None:
+            raise
+        return parse_action(f"{m.group(1)} {m.group(2)}")
+
+
 def _block_action(content: str) -> Action:
     lines = [ln.strip() for ln in content.strip().splitlines() if ln.strip()]
     if len(lines) > 1 and _TAG.fullmatch(lines[0]) and not _VERB_LINE.match(lines[0]):
@@ -70,7 +86,7 @@ def _block_action(content: str) -> Action:
     if not lines:
         raise ParseError("the action block is empty")
     try:
-        return parse_action("\n".join(lines))
+        return _action("\n".join(lines))
     except ActionParseError as e:
         if len(lines) > 1:
             raise ParseError(f"the action block has {len(lines)} lines; give exactly one action") from None
@@ -90,7 +106,7 @@ def _after_phrase(rest: str) -> Action:
     if (m := _FENCE.search(line)) is not None:  # "is: the search, ```click [3]```" on one line
         return _block_action(_fenced_blocks(stripped)[0][2])
     try:
-        return parse_action(line)
+        return _action(line)
     except ActionParseError as e:
         raise ParseError(f"after '{ACTION_PHRASE}': {e}; put the action in triple backticks") from None
 

@@ -105,3 +105,13 @@ def test_any_text_parses_or_raises_parse_error_only(text):
     except ParseError:
         return
     assert parse_action(parsed.action_text) == parsed.action  # what comes back is always in the grammar
+
+
+def test_a_click_with_its_tree_line_copied_in_is_the_click():
+    """What SmolLM2-135M wrote as the LLM teacher (bench/RESULTS.md, real-model LLM paths)."""
+    reply = "The banner is in the way.\nIn summary, the next action I will perform is:\n" \
+            "```click [32] [button] [Reject non-essential]```"
+    assert parse_reply(reply).action_text == "click [32]"
+    assert parse_reply("```hover [7] [link] [Deals]```").action_text == "hover [7]"
+    with pytest.raises(ParseError):  # no id in brackets: still not an action
+        parse_reply("In summary, the next action I will perform is:\n```click the search button [now]```")
