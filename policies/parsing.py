@@ -14,8 +14,9 @@ Variants real models write, and that we accept:
 - single backticks around the action after the phrase, or the action bare on
   the line after the phrase;
 - extra text after the action (ignored);
-- a click or hover followed by the element's tree line copied in
-  (`click [32] [button] [Search]` is `click [32]`): a small model copies it;
+- a click or hover followed by the element's tree line copied in (its role
+  and name, each in brackets, after the id): the click on that id, since a
+  small model copies the line;
 - no phrase at all, when the reply holds exactly one action: one fenced block,
   or one line that is an action by itself.
 

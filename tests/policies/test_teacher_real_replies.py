@@ -73,6 +73,9 @@ ACTION_WITH_TREE_TEXT = (
     "The results page has the right destination, but the search box is unchecked. I will check the destination "
     "box and check the check-out date.\nIn summary, the next action I will perform is:\n"
     "```click [32] [search] [Reject non-essential]\n```")
+# the same reply with the action's verb lost as well: still no action (the copied tree line alone parses now,
+# policies.parsing takes `click [32] [search] [...]` as `click [32]`)
+UNUSABLE = ACTION_WITH_TREE_TEXT.replace("```click [32]", "```press [32]")
 
 
 def test_after_an_unusable_reply_the_next_prompt_says_why():
@@ -80,16 +83,17 @@ def test_after_an_unusable_reply_the_next_prompt_says_why():
     from rollwright.schema import Step
 
     try:
-        parse_reply(ACTION_WITH_TREE_TEXT)
+        parse_reply(UNUSABLE)
         raise AssertionError("the reply was expected not to parse")
     except ParseError as e:
         error = f"not an action: {e}"
-    failed = Step(t=0, url=OBS.url, reasoning=ACTION_WITH_TREE_TEXT, parse_error=error)
+    assert parse_reply(ACTION_WITH_TREE_TEXT).action_text == "click [32]"
+    failed = Step(t=0, url=OBS.url, reasoning=UNUSABLE, parse_error=error)
     teacher = LLMTeacher(ChatClient("http://127.0.0.1:9", "m"), context_tokens=8192, max_tokens=128)
     budget, variant = teacher.plan(TASK, OBS, [failed])[0]
     step_text = teacher.messages(TASK, OBS, [failed], budget, **variant)[-1]["content"]
     assert step_text.rstrip().endswith(f"\"{ACTION_PHRASE}:\" and one action such as ```click [12]```.")
-    assert "YOUR LAST REPLY COULD NOT BE USED" in step_text and "[32] [search] [Reject non-essential]" in step_text
+    assert "YOUR LAST REPLY COULD NOT BE USED" in step_text and "unknown action 'press'" in step_text
     assert "PREVIOUS ACTIONS:\nNone yet" in step_text  # an unparsed reply is no action taken
     fine = Step(t=0, url=OBS.url, reasoning="ok", action="click [34]")
     budget, variant = teacher.plan(TASK, OBS, [failed, fine])[0]
