@@ -60,7 +60,14 @@ def register(app: typer.Typer) -> None:
         max_len: Optional[int] = typer.Option(None, "--max-len", help="datasets: training length; prompts are cut "
                                               "to it less the reply budget (1024)"),
         eval_max_steps: Optional[int] = typer.Option(None, "--eval-max-steps", help="datasets: steps per "
-                                                     "evaluation episode (15)"),
+                                                     "evaluation episode (12)"),
+        students: Optional[list[str]] = typer.Option(None, "--students", help="datasets: the data sets to train "
+                                                     "a student on, comma-separated or repeated (all three)"),
+        lr: Optional[float] = typer.Option(None, "--lr", help="datasets: the students' learning rate (1e-3)"),
+        global_batch: Optional[int] = typer.Option(None, "--global-batch", help="datasets: examples per "
+                                                   "optimizer step (8)"),
+        lora_modules: Optional[list[str]] = typer.Option(None, "--lora-modules", help="datasets: LoRA target "
+                                                         "modules, comma-separated or repeated (q_proj,v_proj)"),
         concurrency: int = typer.Option(4, "--concurrency", help="episodes in flight"),
         teacher: Optional[list[str]] = typer.Option(None, "--teacher",
                                                     help="teachers: a teacher spec or 'scripted'; repeat the flag"),
@@ -78,6 +85,7 @@ def register(app: typer.Typer) -> None:
         """
         from actors.cli import _fail, _run_guarded
         from report.experiments import BUILT, NOT_BUILT, run_experiment
+        from rollwright.cli_lists import split_list
 
         if name in NOT_BUILT:
             _fail(f"experiment {name!r} is not built yet ({NOT_BUILT[name]})")
@@ -88,7 +96,9 @@ def register(app: typer.Typer) -> None:
         quiet_env()
         sizes = {"tasks": tasks, "eval_tasks": eval_tasks, "train_steps": train_steps, "unseen_tasks": unseen_tasks,
                  "other_tasks": other_tasks, "step_eval": step_eval, "max_len": max_len,
-                 "eval_max_steps": eval_max_steps}
+                 "eval_max_steps": eval_max_steps, "lr": lr, "global_batch": global_batch,
+                 "students": split_list(students) if students else None,
+                 "lora_modules": split_list(lora_modules) if lora_modules else None}
         res = _run_guarded(run_experiment, name, out=out, run=run, base_model=base_model, concurrency=concurrency,
                            teachers=teacher, llm_url=llm_url, llm_model=llm_model,
                            **{k: v for k, v in sizes.items() if v is not None})

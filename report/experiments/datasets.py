@@ -76,7 +76,10 @@ def _teacher_tasks(split: str, limit: int) -> list[Any]:
 def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20, base_model: str | None = None,
         train_steps: int = 12, concurrency: int = 2, unseen_tasks: int = 10, other_tasks: int = 10,
         step_eval: int = 24, max_len: int = 1024, eval_max_steps: int = 12, global_batch: int = 8,
-        lr: float = 1e-3, **_: Any) -> Result:
+        lr: float = 1e-3, students: list[str] | None = None, lora_modules: list[str] | None = None,
+        **_: Any) -> Result:
+    """`students`: the data sets to train a student on (all three by default; a short run may train fewer,
+    and the table says which were not trained). `lora_modules`: q_proj and v_proj by default."""
     from actors.pipeline import collect
     from actors.report import run_stats
     from actors.runtime import init_ray
@@ -127,13 +130,15 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
     serving = {"prompt_tokens": max_len - REPLY_TOKENS, "max_new_tokens": REPLY_TOKENS}
     models: list[dict[str, Any]] = [{"model": "base", "dataset": None, "adapter": None, "examples": 0}]
     curve: list[dict[str, Any]] = []
+    wanted = students or [ds for ds, _ in DATASETS]
     for ds, _label in DATASETS:
-        if not counts.get(ds):
-            models.append({"model": "student", "dataset": ds, "adapter": None, "examples": 0,
-                           "note": "no examples: not trained"})
+        if not counts.get(ds) or ds not in wanted:
+            models.append({"model": "student", "dataset": ds, "adapter": None, "examples": counts.get(ds, 0),
+                           "note": "no examples: not trained" if not counts.get(ds) else
+                           "not trained in this run (--students)"})
             continue
         trained = _stage(exp, f"train-{ds}", lambda ds=ds: _train(exp, run, base, ds, train_steps, max_len,
-                                                                   global_batch, lr))
+                                                                   global_batch, lr, lora_modules))
         models.append({"model": "student", "dataset": ds, "adapter": trained["adapter"], "examples": counts[ds],
                        "train": trained})
         if ds == "partial":
@@ -182,7 +187,7 @@ def _collected(summary: Any, d: str, run_stats: Callable[[str], dict[str, Any]])
 
 
 def _train(exp: Experiment, run: str, base: str, ds: str, steps: int, max_len: int, global_batch: int,
-           lr: float) -> dict[str, Any]:
+           lr: float, lora_modules: list[str] | None = None) -> dict[str, Any]:
     from train.adapters import read_serving
     from train.config import TrainConfig
     from train.job import run_training
@@ -191,11 +196,13 @@ def _train(exp: Experiment, run: str, base: str, ds: str, steps: int, max_len: i
     every = max(1, steps // 3)
     res = run_training(TrainConfig(run=run, base_model=base, out=out, dataset=ds, max_steps=steps,  # type: ignore[arg-type]
                                    global_batch=global_batch, micro_batch=min(4, global_batch), max_len=max_len,
-                                   reply_tokens=REPLY_TOKENS, lr=lr, checkpoint_every=every, keep_checkpoints=4))
+                                   reply_tokens=REPLY_TOKENS, lr=lr, checkpoint_every=every, keep_checkpoints=4,
+                                   lora_modules=lora_modules or ["q_proj", "v_proj"]))
     return {"adapter": res.adapter_path, "steps": res.steps, "examples_seen": res.steps * global_batch,
             "final_loss": res.final_loss, "wall_s": res.wall_s, "dropped": res.dropped_too_long,
             "serving": read_serving(res.adapter_path), "storage": f"{os.path.dirname(out)}/.student-{ds}.ray-train",
-            "config": {"max_len": max_len, "lr": lr, "global_batch": global_batch, "dataset": ds}}
+            "config": {"max_len": max_len, "lr": lr, "global_batch": global_batch, "dataset": ds,
+                       "lora_modules": lora_modules or ["q_proj", "v_proj"]}}
 
 
 def _eval(exp: Experiment, rid: str, base: str, adapter: str | None, split: str, n: int, concurrency: int,
@@ -228,7 +235,7 @@ def _curve(trained: dict[str, Any], base: str, steps: list[Any], serving: dict[s
     from train.step_eval import load_for_scoring, score_steps
 
     cfg = TrainConfig(run=".", base_model=base, out=os.path.join(trained["storage"], "curve-model"), **{k: v for k, v in trained["config"].items()
-                                                                        if k in ("max_len", "lr", "global_batch")})
+                                                                        if k in ("max_len", "lr", "global_batch", "lora_modules")})
     points: list[dict[str, Any]] = []
     for ckpt in sorted(glob.glob(os.path.join(trained["storage"], "train", "step-*", "state.pt"))):
         step = int(os.path.basename(os.path.dirname(ckpt)).split("-")[-1])
