@@ -7,7 +7,7 @@ About 20-40 s on 2 CPU cores (model start included)."""
 
 import pytest
 
-from rollwright.models import is_fetched, model_dir
+from rollwright.models import is_fetched
 
 pytestmark = pytest.mark.slow
 
@@ -15,19 +15,16 @@ MODEL = "smollm2-135m"
 
 
 @pytest.mark.skipif(not is_fetched(MODEL), reason=f"{MODEL} is not fetched: run `rollwright model fetch {MODEL}`")
-async def test_a_served_smollm2_answer_goes_through_the_judge_parser():
+async def test_a_served_smollm2_answer_goes_through_the_judge_parser(smollm2_server):
     from judge.llm_judge import LLMJudge
-    from policies.server import ServerProcess
-    from policies.specs import HfServeSpec
     from rollwright.schema import Constraint, Step, Task
 
     task = Task(task_id="kyoto", site="staylane", start_url="http://staylane.test/",
                 intent="On StayLane, show me hotels in Kyoto.",
                 constraints=[Constraint(name="location", value="Kyoto", kind="location")])
     page = Step(t=0, url="http://staylane.test/search?q=Kyoto", axtree="[1] [heading] [Hotels in Kyoto]")
-    with ServerProcess(HfServeSpec(path=str(model_dir(MODEL))), startup_timeout_s=120) as server:
-        async with server.client(timeout_s=120, max_retries=0) as client:
-            verdict = await LLMJudge(client, retries=0, max_tokens=48).judge(task, page, [])
+    async with smollm2_server.client(timeout_s=120, max_retries=0) as client:
+        verdict = await LLMJudge(client, retries=0, max_tokens=48).judge(task, page, [])
     assert verdict.judge == "llm" and [c.name for c in verdict.constraints] == ["location"]
     assert (verdict.status, verdict.error is None) in (("judged", True), ("unjudged", False))
     assert verdict.error is None or "judge LLM failed" not in verdict.error  # the server answered

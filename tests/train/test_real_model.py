@@ -6,8 +6,6 @@ these tests skip and say so. They stay small: one load, one LoRA step at 256 tok
 
 from __future__ import annotations
 
-import asyncio
-
 import pytest
 
 from rollwright.models import is_fetched, model_dir
@@ -62,17 +60,14 @@ def test_one_lora_step_on_a_student_example_lowers_nothing_to_nan(folder):
     assert changed and all("lora" in n for n in changed)
 
 
-def test_a_served_reply_of_the_real_model_parses_as_an_action(folder, tmp_path):
+async def test_a_served_reply_of_the_real_model_parses_as_an_action(folder, smollm2_server):
     from policies.parsing import parse_reply
-    from policies.server import ServerProcess
-    from policies.specs import parse_teacher_spec
 
-    spec = parse_teacher_spec(f"hf:{NAME}")
-    assert spec.path == folder
+    assert smollm2_server.spec.path == folder  # hf:smollm2-135m named the fetched folder
     messages = [{"role": "system", "content": "You control a web browser. Answer with one action in triple "
                                               "backticks, such as ```click [12]```."},
                 {"role": "user", "content": "Page:\n[4] [textbox] [Destination]\n[5] [button] [Search]\n\n"
                                             "Task: press the Search button. Which action?"}]
-    with ServerProcess(spec, log_path=tmp_path / "smollm2.log", startup_timeout_s=240) as server:
-        reply = asyncio.run(server.client().chat(messages, max_tokens=32, temperature=0.0))
+    async with smollm2_server.client() as client:
+        reply = await client.chat(messages, max_tokens=32, temperature=0.0)
     assert parse_reply(reply.text).action_text.startswith("click [")
