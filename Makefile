@@ -61,7 +61,7 @@ check: $(STAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir $(VENV)/docs-site
 	$(BIN)/python -m pytest -q -m "not system and not slow" -p no:cacheprovider
 
-demo: setup
+demo: setup model
 	$(BIN)/rollwright demo
 
 # quick sizes (about 20 min on 2 cores); `make bench BENCH=--full` for the bigger runs, `BENCH="env judge"` for some

@@ -37,18 +37,36 @@ def _train_and_eval(out: str, concurrency: int, eval_tasks: int, train_sites: st
     """Train, then evaluate; each failure is reported as its own (a failed eval keeps the trained student)."""
     from train.config import TrainConfig
     from train.job import run_training
-    from train.tiny_model import default_tiny_model
 
-    base = str(default_tiny_model())  # the one base model an offline machine has
+    base, settings = demo_base()
     t0 = time.monotonic()
     try:
-        res = run_training(TrainConfig(run=out, base_model=base, out=f"{out}/student", max_steps=6, global_batch=4,
-                                       micro_batch=2, max_len=1024))
+        res = run_training(TrainConfig(run=out, base_model=base, out=f"{out}/student", **settings))
     except Exception as e:  # the collected data stays; say what failed
         return {"skipped": f"training failed: {_cause(e)}"}
-    student: dict[str, Any] = {"train": res.model_dump(), "train_s": time.monotonic() - t0}
+    student: dict[str, Any] = {"train": res.model_dump(), "train_s": time.monotonic() - t0, "base": base}
     return {**student, **evaluate_student(out, base, res.adapter_path, concurrency, eval_tasks,
                                           train_sites, eval_sites)}
+
+
+# Six steps of four examples teach SmolLM2-135M the reply's format (3 of 4 held-out replies parse after
+# them in the data-set experiment's curve), in about four minutes on 2 cores at this length; micro-batches of
+# two keep the training worker near 7 GB (four at once took it past 12 GB beside other work and Ray killed it).
+SMOLLM2_DEMO = {"max_steps": 6, "global_batch": 4, "micro_batch": 2, "max_len": 768, "reply_tokens": 128,
+                "lr": 2e-3, "lora_modules": ["q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj"]}
+TINY_DEMO = {"max_steps": 6, "global_batch": 4, "micro_batch": 2, "max_len": 1024}
+
+
+def demo_base() -> tuple[str, dict[str, Any]]:
+    """SmolLM2-135M when `rollwright model fetch smollm2-135m` has run (make demo runs it), else the tiny random
+    model built offline, whose replies never parse: the screen says which one the student is."""
+    from rollwright.models import is_fetched, model_dir
+
+    if is_fetched("smollm2-135m"):
+        return str(model_dir("smollm2-135m")), SMOLLM2_DEMO
+    from train.tiny_model import default_tiny_model
+
+    return str(default_tiny_model()), TINY_DEMO
 
 
 def evaluate_student(out: str, base: str, adapter: str, concurrency: int, eval_tasks: int,
@@ -59,9 +77,8 @@ def evaluate_student(out: str, base: str, adapter: str, concurrency: int, eval_t
 
     try:
         ev = run_eval(tasks="bookingarena-local", base_model=base, adapter=adapter, out=f"{out}/eval",
-                      judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=6, progress="lines",
-                      policy_options={"context_tokens": 2048}, eval_sites=eval_sites,
-                      train_sites=train_sites)
+                      judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=5, progress="lines",
+                      eval_sites=eval_sites, train_sites=train_sites)
     except Exception as e:  # the trained student stays; say that the eval (not training) failed
         return {"eval_error": _cause(e)}
     if ev.get("sites"):
@@ -76,7 +93,10 @@ def student_lines(student: dict[str, Any]) -> list[str]:
     if "train" not in student:
         return [f"student          not trained: {student['skipped']}"]
     tr = student["train"]
-    lines = [f"student          {tr['steps']} LoRA steps on {tr['examples']} examples "
+    base = student.get("base", "")
+    which = ("SmolLM2-135M-Instruct" if "smollm2" in base else
+             "the tiny random model (its replies never parse; `rollwright model fetch smollm2-135m` for a real one)")
+    lines = [f"student          {tr['steps']} LoRA steps of {which} on {tr['examples']} examples "
              f"({student['train_s']:.0f}s) -> {tr['adapter_path']}"]
     if "eval" not in student:
         return lines + [f"student eval     failed: {student['eval_error']}"]

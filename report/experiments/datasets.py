@@ -194,13 +194,16 @@ def _train(exp: Experiment, run: str, base: str, ds: str, steps: int, max_len: i
 
     out = exp.run_dir(f"student-{ds}")
     every = max(1, steps // 3)
-    res = run_training(TrainConfig(run=run, base_model=base, out=out, dataset=ds, max_steps=steps,  # type: ignore[arg-type]
+    storage = f"{os.path.dirname(out)}/.student-{ds}.ray-train"
+    resume = any(n.startswith("step-") for n in os.listdir(f"{storage}/train")) if os.path.isdir(
+        f"{storage}/train") else False  # an interrupted run goes on from its last checkpoint
+    res = run_training(TrainConfig(run=run, base_model=base, out=out, dataset=ds, max_steps=steps, resume=resume,  # type: ignore[arg-type]
                                    global_batch=global_batch, micro_batch=min(4, global_batch), max_len=max_len,
                                    reply_tokens=REPLY_TOKENS, lr=lr, checkpoint_every=every, keep_checkpoints=4,
                                    lora_modules=lora_modules or ["q_proj", "v_proj"]))
     return {"adapter": res.adapter_path, "steps": res.steps, "examples_seen": res.steps * global_batch,
             "final_loss": res.final_loss, "wall_s": res.wall_s, "dropped": res.dropped_too_long,
-            "serving": read_serving(res.adapter_path), "storage": f"{os.path.dirname(out)}/.student-{ds}.ray-train",
+            "serving": read_serving(res.adapter_path), "storage": storage, "resumed_from": res.resumed_from_step,
             "config": {"max_len": max_len, "lr": lr, "global_batch": global_batch, "dataset": ds,
                        "lora_modules": lora_modules or ["q_proj", "v_proj"]}}
 
