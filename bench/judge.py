@@ -75,14 +75,21 @@ def results_page(i: int, rng: random.Random) -> Step:
 
 
 def _rate(fn, steps, repeat: int = 5) -> float:
-    """Best of `repeat` passes (as timeit does): the machine is shared, and the best pass is the least disturbed."""
-    best = float("inf")
+    """Verdicts per CPU-second of this process, best of `repeat` passes (as timeit does): the machine is shared,
+    and the best pass is the least disturbed."""
+    return _rates(fn, steps, repeat)[0]
+
+
+def _rates(fn, steps, repeat: int = 5) -> tuple[float, float]:
+    """(per CPU-second of this process, per wall-clock second), each the best of `repeat` passes, taken side by
+    side on the same passes: on a loaded machine the wall figure also counts the time other jobs held the core."""
+    best_cpu = best_wall = float("inf")
     for _ in range(repeat):
-        t0 = time.process_time()
+        t0, w0 = time.process_time(), time.perf_counter()
         for s in steps:
             fn(s)
-        best = min(best, time.process_time() - t0)
-    return len(steps) / best
+        best_cpu, best_wall = min(best_cpu, time.process_time() - t0), min(best_wall, time.perf_counter() - w0)
+    return len(steps) / best_cpu, len(steps) / best_wall
 
 
 def synthetic() -> dict:
@@ -90,13 +97,13 @@ def synthetic() -> dict:
     steps = [results_page(i, rng) for i in range(2000)]
     rule, oracle, cache = RuleJudge(), OracleJudge(), VerdictCache()
     loop = asyncio.new_event_loop()
-    rule_rate = _rate(lambda s: rule.judge_sync(TASK, s), steps[:500])
+    rule_rate, rule_wall = _rates(lambda s: rule.judge_sync(TASK, s), steps[:500])
     oracle_rate = _rate(lambda s: loop.run_until_complete(oracle.judge(TASK, s, [])), steps[:500])
     repeated = [steps[i % 400] for i in range(2000)]  # each page seen 5 times
     cached_rate = _rate(lambda s: loop.run_until_complete(cache.get_or_judge(rule, TASK, s, [])), repeated, 1)
     loop.close()
-    return {"kb": sum(len(s.axtree) for s in steps) / len(steps) / 1000, "rule": rule_rate, "cached": cached_rate,
-            "oracle": oracle_rate}
+    return {"kb": sum(len(s.axtree) for s in steps) / len(steps) / 1000, "rule": rule_rate, "rule_wall": rule_wall,
+            "cached": cached_rate, "oracle": oracle_rate}
 
 
 def fixed_tasks(per_site: int) -> list[Task]:
@@ -173,7 +180,7 @@ def judged(trajs: list) -> dict:
     pairs = [(tr, i) for tr in trajs for i in range(len(tr.steps))]
     rule, oracle = RuleJudge(), OracleJudge()
     loop = asyncio.new_event_loop()
-    rate = _rate(lambda p: rule.judge_sync(p[0].task, p[0].steps[p[1]], p[0].steps[:p[1]]), pairs, 3)
+    rate, wall = _rates(lambda p: rule.judge_sync(p[0].task, p[0].steps[p[1]], p[0].steps[:p[1]]), pairs, 3)
     mine = [rule.judge_sync(tr.task, tr.steps[i], tr.steps[:i]).model_copy(update={"traj_id": tr.traj_id})
             for tr, i in pairs]
     truth = [loop.run_until_complete(oracle.judge(tr.task, tr.steps[i], [])).model_copy(update={"traj_id": tr.traj_id})
@@ -181,7 +188,7 @@ def judged(trajs: list) -> dict:
     loop.close()
     acc = judge_accuracy(mine, truth)
     return {"steps": len(pairs), "trajectories": len({tr.traj_id for tr, _ in pairs}),
-            "sites": len({tr.task.site for tr, _ in pairs}), "rate": rate,
+            "sites": len({tr.task.site for tr, _ in pairs}), "rate": rate, "wall": wall,
             "accuracy": {k: v for k, v in acc.items() if k != "mistakes"}, "mistakes": acc.get("mistakes", [])}
 
 
@@ -196,7 +203,8 @@ def side_by_side(real: dict, var: dict, seed: int, drawn: bool) -> list[str]:
     how = "drawn at run time" if drawn else "given with --variant-seed"
     lines = [f"- rule judge against the oracle per constraint kind, (a) the 20 hand-made sites and (b) {var['sites']} "
              f"variants of seed {seed} ({how}; never one the judge was developed on), {var['trajectories']} "
-             f"scripted-teacher trajectories, {var['steps']:,} steps, {var['rate']:,.0f} step-verdicts/s:", "",
+             f"scripted-teacher trajectories, {var['steps']:,} steps, {var['rate']:,.0f} step-verdicts per CPU-second "
+             f"({var['wall']:,.0f} per wall-clock second):", "",
              "| constraint kind | (a) 20 sites | (b) unseen variants |", "|---|---|---|"]
     lines += [f"| {k} | {cell(a, k)} | {cell(b, k)} |" for k in kinds]
     lines += ["", f"- (b) target >= 95% per kind: {target(worst >= 0.95)}"]
@@ -212,16 +220,20 @@ def report(syn: dict, real: dict, source: str) -> str:
     worst = min((acc[k]["accuracy"] for k in kinds), default=float("nan"))
     total = acc.get("all", {}).get("n", 0)
     lines = [
-        "Rates are CPU time on one core, best of 5 passes (3 on real steps).",
+        "Rates are step-verdicts per CPU-second of the benchmark's own process (one core), best of 5 passes (3 on "
+        "real steps); the wall-clock rate of the same passes is given beside the rule judge's, and counts the time "
+        "other jobs on the machine held the core.",
         "",
         f"- rule judge on synthetic worst-case results pages ({syn['kb']:.1f} kB trees, {len(CONS)} constraints, "
         f"amenity and price bounds absent from the URL so every tier is read): **{syn['rule']:,.0f} "
-        f"step-verdicts/s** (target >= {TARGET:,}: {target(syn['rule'] >= TARGET)})",
+        f"step-verdicts per CPU-second** ({syn['rule_wall']:,.0f} per wall-clock second; target >= {TARGET:,} per "
+        f"CPU-second: {target(syn['rule'] >= TARGET)})",
         f"- the same through `VerdictCache` with pages seen 5 times: {syn['cached']:,.0f}/s "
         f"({syn['cached'] / syn['rule']:.1f}x); the oracle judge, dictionary lookups only: {syn['oracle']:,.0f}/s "
         f"({syn['oracle'] / syn['rule']:.1f}x the rule judge)",
         f"- rule judge on real steps ({source}): {real['steps']:,} steps from {real['trajectories']} trajectories on "
-        f"{real['sites']} sites, **{real['rate']:,.0f} step-verdicts/s** (target >= {TARGET:,}: "
+        f"{real['sites']} sites, **{real['rate']:,.0f} step-verdicts per CPU-second** ({real['wall']:,.0f} per "
+        f"wall-clock second; target >= {TARGET:,}: "
         f"{target(real['rate'] >= TARGET)})",
         f"- rule judge against the oracle on those steps ({total:,} step-constraint pairs): "
         + ", ".join(f"{k} {100 * acc[k]['accuracy']:.1f}% (n={acc[k]['n']:,})" for k in kinds)

@@ -109,12 +109,49 @@ def _whole_iso(text: str) -> tuple[DateMention, ...] | None:
     return (DateMention(0, len(text), mo, d, y),) if _valid(y, mo, d) else ()
 
 
+class _NeedsOrder(Exception):
+    """Raised by `_ask_order`: the text holds a numeric date, so its mentions depend on the page's order."""
+
+
+def _ask_order() -> Locale:
+    raise _NeedsOrder
+
+
+@lru_cache(maxsize=8192)
+def _short_any_order(text: str) -> tuple[DateMention, ...] | None:
+    """The mentions of a short text whatever the order of numeric dates (None when it holds one that needs it)."""
+    try:
+        return tuple(_find(text, _ask_order))
+    except _NeedsOrder:
+        return None
+
+
+@lru_cache(maxsize=8192)
+def _short_in_order(text: str, locale: Locale) -> tuple[DateMention, ...]:
+    return tuple(_find(text, locale))
+
+
+def whole_iso(text: str) -> bool:
+    """Whether `text` is one valid ISO date and nothing else."""
+    return len(text) <= 10 and bool(_whole_iso(text))
+
+
 def find_dates(text: str, locale: LocaleArg = "us") -> list[DateMention]:
     """Every date mention in `text`, in order of position, overlapping matches removed."""
     if len(text) <= 10:  # a URL's or a field's value such as '2027-02-08': read once, then remembered
         whole = _whole_iso(text)
         if whole is not None:
             return list(whole)
+    if len(text) <= 64:  # a URL's or a field's value, the same few on every step: remembered too
+        if not callable(locale):
+            return list(_short_in_order(text, locale))
+        got = _short_any_order(text)
+        if got is not None:
+            return list(got)  # the page's order is asked for only where a numeric date needs it, as below
+    return _find(text, locale)
+
+
+def _find(text: str, locale: LocaleArg) -> list[DateMention]:
     if not _ANY.search(text):
         return []
     found: list[DateMention] = []

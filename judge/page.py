@@ -16,7 +16,7 @@ from typing import Any
 from urllib.parse import unquote, unquote_plus, urlsplit
 
 from judge.query_roles import key_role
-from judge.scan import any_word, folded
+from judge.scan import any_word, folded, page_bytes
 
 
 class cached_property:  # noqa: N801 - named after functools' own, which it replaces here
@@ -35,6 +35,7 @@ class cached_property:  # noqa: N801 - named after functools' own, which it repl
 
 _LINE = re.compile(r"^\[([^\]]*)\] \[([^\]]*)\] \[(.*?)\](?: \[((?:[\w-]+(?:: [^\]]*)?(?:, )?)+)\])?$")
 _ON_MARKS = ("checked: true", "pressed: true", "selected")
+_ED_TRUE = "ed: true"  # the common tail of the first two marks: one pass finds both
 _VALUE_MARKS = ("value: ",)
 CONTROL_ROLES = ("link", "button", "option", "menuitem", "gridcell", "tab", "checkbox", "radio", "switch",
                  "menuitemcheckbox", "menuitemradio", "clickable", "listbox", "combobox", "textbox", "searchbox",
@@ -62,6 +63,29 @@ def query_pairs(qs: str) -> list[tuple[str, str]]:
     return out
 
 
+@lru_cache(maxsize=8192)
+def _pair_entries(pair: str) -> tuple[tuple[str, str], ...]:
+    """The (folded key, value) entries one 'name=value' of a query gives (`PageView.raw_params`). Remembered:
+    a site's URLs repeat most of their pairs from step to step."""
+    out = []
+    for k, v in query_pairs(pair):
+        out.append((key(k), v))
+        if ":" in v and not v.startswith(("http:", "https:")):
+            for sub in _SUBPAIRS.split(v):
+                sk, _, sv = sub.partition(":")
+                if sv:
+                    out.append((key(sk), sv))
+                    if "=" in sv:
+                        sk2, _, sv2 = sv.partition("=")
+                        out.append((key(sk2), sv2))
+        elif "=" in v:  # fs=stops=0 or fs=stops=1;price=1000
+            for sub in _SUBPAIRS_EQ.split(v):
+                sk, _, sv = sub.partition("=")
+                if sv:
+                    out.append((key(sk), sv))
+    return tuple(out)
+
+
 @lru_cache(maxsize=4096)
 def key(k: str) -> str:
     k = k.lower()
@@ -69,7 +93,8 @@ def key(k: str) -> str:
 
 
 class Line:
-    """One tree line: role, name, props (a dict), and the raw text."""
+    """One tree line: role, name, props (a dict), and the raw text. Never changed once made: `parse_line` hands
+    one object to every page that shows the same line (filters, fields and headers repeat from step to step)."""
 
     __slots__ = ("raw", "role", "name", "props")
 
@@ -90,6 +115,9 @@ class Line:
     def on(self) -> bool:
         p = self.props
         return p.get("checked") == "true" or p.get("pressed") == "true" or "selected" in p
+
+
+parse_line = lru_cache(maxsize=8192)(Line)
 
 
 _LINK_STATE = re.compile(r"[\[ ](pressed|current|selected): (\w+)[,\]]")
@@ -116,6 +144,27 @@ def line_at(text: str, pos: int) -> tuple[int, int]:
     return s, (len(text) if e < 0 else e)
 
 
+_UNSAFE = ("\t", "\r", "\n", "[", "]")  # what urlsplit strips or checks: such URLs take its own road
+
+
+def split_url(url: str) -> tuple[str, str, str]:
+    """(path, query, fragment) as `urllib.parse.urlsplit` gives them. An http(s) URL of plain ASCII is cut
+    by hand (urlsplit's cleaning and checks change nothing there, and it ran once per judged page)."""
+    if url.startswith(("http://", "https://")) and url.isascii() and not any(c in url for c in _UNSAFE):
+        rest = url[url.index("//") + 2:]
+        cut = len(rest)
+        for c in "/?#":
+            i = rest.find(c)
+            if 0 <= i < cut:
+                cut = i
+        rest = rest[cut:]
+        rest, _, fragment = rest.partition("#")
+        path, _, query = rest.partition("?")
+        return path, query, fragment
+    u = urlsplit(url)
+    return u.path, u.query, u.fragment
+
+
 class PageView:
     def __init__(self, url: str, tree: str, use_url: bool = True, use_tree: bool = True):
         self.url = url if use_url else ""
@@ -123,8 +172,8 @@ class PageView:
 
     # ------------------------------------------------------------ URL
     @cached_property
-    def _split(self):
-        return urlsplit(self.url)
+    def _split(self) -> tuple[str, str, str]:
+        return split_url(self.url)
 
     @cached_property
     def params(self) -> list[tuple[str, str]]:
@@ -134,25 +183,11 @@ class PageView:
     @cached_property
     def raw_params(self) -> list[tuple[str, str]]:
         """(folded key, value) of query and fragment; 'leg1=from:NYC,to:LAX' also yields (from, NYC)."""
-        out = []
-        for part in (self._split.query, self._split.fragment):
-            if not part:
-                continue
-            for k, v in query_pairs(part):
-                out.append((key(k), v))
-                if ":" in v and not v.startswith(("http:", "https:")):
-                    for sub in _SUBPAIRS.split(v):
-                        sk, _, sv = sub.partition(":")
-                        if sv:
-                            out.append((key(sk), sv))
-                            if "=" in sv:
-                                sk2, _, sv2 = sv.partition("=")
-                                out.append((key(sk2), sv2))
-                elif "=" in v:  # fs=stops=0 or fs=stops=1;price=1000
-                    for sub in _SUBPAIRS_EQ.split(v):
-                        sk, _, sv = sub.partition("=")
-                        if sv:
-                            out.append((key(sk), sv))
+        out: list[tuple[str, str]] = []
+        for part in self._split[1:]:
+            if part:
+                for pair in part.split("&"):
+                    out += _pair_entries(pair)
         return out
 
     @cached_property
@@ -219,7 +254,7 @@ class PageView:
 
     @cached_property
     def path(self) -> str:
-        return unquote_plus(self._split.path)
+        return unquote_plus(self._split[0])
 
     @cached_property
     def path_segments(self) -> list[str]:
@@ -230,9 +265,9 @@ class PageView:
     def lines(self) -> list[str]:
         return self.tree.splitlines()
 
-    def _lines_marked(self, marks: tuple[str, ...]) -> list[Line]:
+    def _lines_marked(self, marks: tuple[str, ...], starts: set[int] | None = None) -> list[Line]:
         t = self.tree  # webenv writes properties in lower case: no need to lower the page
-        starts: set[int] = set()
+        starts = set() if starts is None else starts
         for mark in marks:
             i = t.find(mark)
             while i >= 0:
@@ -241,13 +276,20 @@ class PageView:
         out = []
         for s in sorted(starts):
             e = t.find("\n", s)
-            out.append(Line(t[s:] if e < 0 else t[s:e]))
+            out.append(parse_line(t[s:] if e < 0 else t[s:e]))
         return out
 
     @cached_property
     def on_lines(self) -> list[Line]:
-        """Checked, pressed or selected widgets (found by str.find: fast)."""
-        return [ln for ln in self._lines_marked(_ON_MARKS) if ln.on]
+        """Checked, pressed or selected widgets (found by str.find: fast). 'checked: true' and 'pressed: true'
+        share one pass: each hit of their common tail is kept where one of them ends there."""
+        t, starts = self.tree, set()
+        i = t.find(_ED_TRUE)
+        while i >= 0:
+            if i >= 5 and (t.startswith("checked: true", i - 5) or t.startswith("pressed: true", i - 5)):
+                starts.add(t.rfind("\n", 0, i) + 1)
+            i = t.find(_ED_TRUE, i + 1)
+        return [ln for ln in self._lines_marked(_ON_MARKS[2:], starts) if ln.on]
 
     @cached_property
     def valued_lines(self) -> list[Line]:
@@ -259,14 +301,48 @@ class PageView:
         return self.tree.lower()
 
     @cached_property
+    def _lowered(self) -> tuple[bytes, bool]:
+        return page_bytes(self.tree)
+
+    @property
     def lower_bytes(self) -> bytes:
-        """The page as UTF-8 bytes, ASCII-lowered: substring tests on bytes are several times faster than on
-        str once a page holds one non-ASCII character (·, ×, €), which real pages always do."""
-        return self.tree.encode("utf-8", "replace").lower()
+        """The page as bytes, ASCII-lowered (Latin-1 where it can be, else UTF-8: `judge.scan.page_bytes`):
+        substring tests on bytes are several times faster than on str once a page holds one non-ASCII character
+        (·, ×, €), which real pages always do."""
+        return self._lowered[0]
 
     def has(self, words: tuple[str, ...]) -> bool:
         """Whether any of `words` is on the page, case aside (judge.scan plans the passes)."""
-        return any_word(self.tree, self.__dict__.get("lower_bytes"), words, lambda: self.lower_bytes)
+        got = self.__dict__.get("_lowered")
+        if got is None:
+            return any_word(self.tree, None, words, lambda: self._lowered)
+        return any_word(self.tree, got[0], words, latin=got[1])
+
+    def count_words(self, words: tuple[str, ...]) -> int:
+        """How many of `words` are on the page, case aside."""
+        low, latin = self._lowered
+        return sum(any_word(self.tree, low, (w,), latin=latin) for w in words)
+
+    @cached_property
+    def _value_tails(self) -> list[int]:
+        t, out = self.tree, []
+        i = t.find("value: ")
+        while i >= 0:
+            out.append(i + 7)
+            i = t.find("value: ", i + 7)
+        return out
+
+    @cached_property
+    def _value_firsts(self) -> frozenset[str]:
+        t = self.tree
+        return frozenset(t[i] for i in self._value_tails if i < len(t))
+
+    def has_value_text(self, x: str) -> bool:
+        """`f"value: {x}" in tree`, from one pass over the page however many `x` are asked about."""
+        if x and x[0] not in self._value_firsts:
+            return False
+        t = self.tree
+        return any(t.startswith(x, i) for i in self._value_tails)
 
     @cached_property
     def head_lower(self) -> str:
@@ -305,10 +381,10 @@ class PageView:
 
     def buttons_with(self, words: tuple[str, ...]) -> list[str]:
         """Button lines (lower case) holding any of `words`."""
-        if any(b"k" in folded(w) or b"i" in folded(w) for w in words):
+        if _k_or_i(words):
             if not self.has(words):  # 'k' and 'i' can come of lowering a non-ASCII letter (K, İ): the whole page
                 return []
-        elif not any_word(self.tree, self.button_bytes, words):
+        elif not any_word(self.tree, self.button_bytes, words, latin=self._lowered[1]):
             return []  # cheap test on the buttons' bytes before any button line is made
         low = self.buttons_lower
         if not any(w in low for w in words):
@@ -326,3 +402,8 @@ class PageView:
     @cached_property
     def path_lower(self) -> str:
         return self.path.lower()
+
+
+@lru_cache(maxsize=256)
+def _k_or_i(words: tuple[str, ...]) -> bool:
+    return any(b"k" in folded(w) or b"i" in folded(w) for w in words)

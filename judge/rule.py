@@ -89,8 +89,10 @@ class RuleJudge(Judge):
             met += bool(ok)
             out.append({"name": c.name, "ground_truth": c.value, "agent_state": state, "matching": bool(ok),
                         "flagged": None})
-        # the verdicts as dicts: pydantic's compiled validator builds the models faster than Python can
-        return Verdict(traj_id="", judge=self.name, t=step.t, constraints=out, csr=met / len(out))
+        # the verdicts as dicts: pydantic's compiled validator builds the models faster than Python can, and
+        # faster from one dict than through the keyword arguments of __init__
+        return Verdict.model_validate({"traj_id": "", "judge": self.name, "t": step.t, "constraints": out,
+                                       "csr": met / len(out)})
 
 
 _ITEM_CATEGORIES = {"rental_type", "property_type", "airline", "stops", "operator", "mode", "trip_type", "cabin_class"}

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from judge.dates import Locale, LocaleArg, has_date
+from judge.dates import Locale, LocaleArg, has_date, whole_iso
 from judge.locale_guess import guess_locale
 from judge.page import PageView, cached_property
 from judge.rule_filters import FilterChecks
@@ -10,6 +10,8 @@ from judge.rule_search import SearchChecks
 from judge.rule_text import Check, page_kind
 from judge.values import kind_of, matches
 from rollwright.schema import Constraint, Task
+
+_METHODS: dict[str, str] = {}  # constraint kind -> the name of its check (`_text` for kinds without one)
 
 
 class Ctx(SearchChecks, FilterChecks):
@@ -46,12 +48,17 @@ class Ctx(SearchChecks, FilterChecks):
             # a home or bot-check page reflects no search: its form and its URL set nothing
             off = kind == "amenity"
             return (False if off else None), matches(kind, c.value, False) if off else False
-        return getattr(self, f"_{kind}", self._text)(c)
+        method = _METHODS.get(kind)
+        if method is None:
+            method = _METHODS[kind] = f"_{kind}" if hasattr(Ctx, f"_{kind}") else "_text"
+        return getattr(self, method)(c)
 
     @cached_property
     def url_has_state(self) -> bool:
         """The URL spells the search (a date or a place in it): then a filter absent from it is not applied."""
         v = self.v
+        if any(whole_iso(x) for _, x in v.params):
+            return True  # a value that is one ISO date is found as it is in the joined text, which has_date reads first
         return has_date(v.path + " " + " ".join(x for _, x in v.params), self.locale)
 
     def _selection(self, c: Constraint) -> Check:

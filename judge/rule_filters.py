@@ -12,13 +12,13 @@ from judge.query_roles import key_role
 from judge.rule_text import (
     _BOUND_LINK,
     _CHIP_WORDS,
-    _PRICE_KEY,
     _SEARCH_CATEGORIES,
     _UPTO_WORDS,
     Check,
     _amenity_keys,
     _category_rx,
     _names_rx,
+    _price_key,
     value_words,
 )
 from judge.values import category, matches, to_bool, to_int, to_number
@@ -109,7 +109,7 @@ class FilterChecks:
             role = c.name if c.name in ("min_rating", "star_rating") else "max_price" if kind == "price" else c.name
             vals = v.role_values(role)
             if kind == "price":
-                vals = vals + [x for k, x in v.params if _PRICE_KEY.search(k) and key_role(k) != role]
+                vals = vals + [x for k, x in v.params if _price_key(k) and key_role(k) != role]
             for x in vals:
                 nums = [float(n) for n in _NUMBER.findall(x)]
                 nums = [n for n in nums if n > 0]  # 0 is 'no bound' in search states
@@ -126,7 +126,7 @@ class FilterChecks:
             if self.url_has_state:
                 # with the search in the URL, a typed bound is applied only if the URL holds it too (under
                 # whatever key): one typed and never sent is not
-                sent = {x for _, x in v.params if x.isdigit() and f"value: {x}" in v.tree}
+                sent = {x for _, x in v.params if x.isdigit() and v.has_value_text(x)}
                 if not sent:
                     return []
             got = [n for ln in v.valued_lines if word.search(ln.name) and (sent is None or ln.value in sent)

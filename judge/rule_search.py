@@ -7,8 +7,8 @@ import re
 from functools import lru_cache
 
 from judge import rule_cues as C
-from judge.dates import find_dates
-from judge.page import line_at
+from judge.dates import DateMention, find_dates
+from judge.page import cached_property, line_at
 from judge.places import canonical_place, fold, place_rx
 from judge.query_roles import endpoint_of
 from judge.rule_text import (
@@ -121,6 +121,16 @@ class SearchChecks:
         return None, False
 
     # ------------------------------------------------------------ dates
+    @cached_property
+    def _url_dates(self) -> list[DateMention]:
+        """The dates the query's values hold, read once for every date constraint of the page."""
+        loc = self.locale
+        return [m for _, x in self.v.params for m in find_dates(x, loc)]
+
+    @cached_property
+    def _path_dates(self) -> list[DateMention]:
+        return find_dates(self.v.path, self.locale)
+
     def _date(self, c: Constraint) -> Check:
         want = str(c.value)
         year = int(want[:4]) if want[:4].isdigit() else None
@@ -143,10 +153,10 @@ class SearchChecks:
             return [days[pos][1]] if len(days) > pos else []
 
         def keyed():
-            return nth([m for _, x in v.params for m in find_dates(x, loc)])
+            return nth(self._url_dates)
 
         def path():
-            return nth(find_dates(v.path, loc))
+            return nth(self._path_dates)
 
         def rivals():
             names = {c.name for c in self.task.constraints}

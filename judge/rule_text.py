@@ -10,7 +10,6 @@ from judge import rule_cues as C
 from judge.dates import DateMention
 from judge.page import PageView
 from judge.places import code_rx, fold, place_rx
-from judge.scan import folded
 from judge.values import CATEGORY_SYNONYMS, to_int
 
 Check = tuple[Any, bool]  # (agent_state, matching)
@@ -37,6 +36,14 @@ def value_words(value: str) -> frozenset[str]:
 
 _NONALNUM = re.compile(r"[^a-z0-9]")
 _PRICE_KEY = re.compile(r"(?:price|rate|budget|cost|fare).*(?:max|to|under)|(?:max|under).*(?:price|rate|budget|cost|fare)")
+
+
+@lru_cache(maxsize=4096)
+def _price_key(k: str) -> bool:
+    """A folded query key that names a price bound ('maxprice', 'price_to'): the same few keys on every step."""
+    return _PRICE_KEY.search(k) is not None
+
+
 _SEARCH_CATEGORIES = {"trip_type", "cabin_class"}  # search parameters the results summary states
 _BOUND_LINK = {"price": re.compile(r"under|up to|max|below|less than|\$"), "max_price": re.compile(r"under|up to|max|below|\$"),
                "min_rating": re.compile(r"rated|rating|score|\+"), "star_rating": re.compile(r"star")}
@@ -95,8 +102,7 @@ def page_kind(v: PageView) -> str:
         return "home"  # a search form sent back with an error: no search ran, whatever the URL says
     if C.RESULTS_PATH.search(path):
         return "results"
-    low = v.lower_bytes
-    if sum(folded(c) in low for c in C.REVIEW_CUES) >= 2:
+    if v.count_words(C.REVIEW_CUES) >= 2:
         return "review"
     results = v.has(C.RESULTS_CUES)
     if not results and v.has(C.LISTING_CUES):
@@ -159,6 +165,7 @@ def _endpoint_slot(before: str, after: str, _pos: int) -> str | None:
     return None
 
 
+@lru_cache(maxsize=4096)
 def _count_value(x: str) -> int | None:
     if _AGES.fullmatch(x.strip()):  # children ages '1_7' or '5,9'
         return len(_AGE_SEP.split(x.strip()))

@@ -5,6 +5,10 @@ filter words), so the words of a list are planned once: a word with no ASCII let
 page as it is, where a one-character search is nearly free; words that share a long part ('error 404',
 'server error') are looked for only when that part is there. Every plan answers exactly what
 `any(w.lower().encode() in page_bytes_lowered for w in words)` answers.
+
+The lowered bytes may be Latin-1 rather than UTF-8 (`page_bytes`): a page whose every character fits one byte is
+encoded by a copy, not a conversion, and a substring of the page is a substring of its bytes in either encoding.
+The words are then folded the same way (a word Latin-1 cannot spell is on no such page).
 """
 
 from __future__ import annotations
@@ -12,7 +16,10 @@ from __future__ import annotations
 import re
 
 _ENC: dict[str, bytes] = {}
-_PLANS: dict[tuple[str, ...], tuple[tuple[str, ...], tuple[tuple[bytes | None, tuple[bytes, ...]], ...]]] = {}
+_ENC_LATIN: dict[str, bytes | None] = {}
+_Plan = tuple[tuple[str, ...], tuple[tuple[bytes | None, tuple[bytes, ...]], ...]]
+_PLANS: dict[tuple[str, ...], _Plan] = {}
+_PLANS_LATIN: dict[tuple[str, ...], _Plan] = {}
 _CASED_OR_UNSURE = re.compile(rb"[A-Za-z?]")  # '?' stands for what did not encode: left to the bytes
 _MIN_GATE = 5  # a shared part shorter than this is on most pages anyway
 
@@ -23,6 +30,27 @@ def folded(w: str) -> bytes:
     if e is None:
         e = _ENC[w] = w.lower().encode("utf-8")
     return e
+
+
+def folded_latin(w: str) -> bytes | None:
+    """The word as lowered Latin-1 page bytes hold it; None when Latin-1 cannot spell it."""
+    try:
+        return _ENC_LATIN[w]
+    except KeyError:
+        try:
+            e = w.lower().encode("latin-1")
+        except UnicodeEncodeError:
+            e = None
+        _ENC_LATIN[w] = e
+        return e
+
+
+def page_bytes(page: str) -> tuple[bytes, bool]:
+    """The page's bytes, ASCII-lowered, and whether they are Latin-1 (else UTF-8, unencodable characters as '?')."""
+    try:
+        return page.encode("latin-1").lower(), True
+    except UnicodeEncodeError:
+        return page.encode("utf-8", "replace").lower(), False
 
 
 def _gated(words: list[bytes]) -> tuple[tuple[bytes | None, tuple[bytes, ...]], ...]:
@@ -44,23 +72,35 @@ def _gated(words: list[bytes]) -> tuple[tuple[bytes | None, tuple[bytes, ...]], 
     return tuple(plan)
 
 
-def _plan(words: tuple[str, ...]):
-    got = _PLANS.get(words)
+def _plain(words: tuple[str, ...]) -> tuple[str, ...]:
+    return tuple(w for w in words if w.lower() == w and not _CASED_OR_UNSURE.search(w.encode("utf-8")))
+
+
+def _plan(words: tuple[str, ...], latin: bool = False) -> _Plan:
+    got = (_PLANS_LATIN if latin else _PLANS).get(words)
     if got is None:
-        plain = tuple(w for w in words if w.lower() == w and not _CASED_OR_UNSURE.search(w.encode("utf-8")))
-        got = _PLANS[words] = (plain, _gated([folded(w) for w in words if w not in plain]))
+        plain = _plain(words)
+        if latin:
+            enc = [folded_latin(w) for w in words if w not in plain]
+            got = _PLANS_LATIN[words] = (plain, _gated([e for e in enc if e is not None]))
+        else:
+            got = _PLANS[words] = (plain, _gated([folded(w) for w in words if w not in plain]))
     return got
 
 
-def any_word(page: str, lowered: bytes | None, words: tuple[str, ...], lower=None) -> bool:
-    """Whether any of `words` is in the page, case aside. `lowered` is the page's UTF-8 bytes, lowered (or None:
-    `lower()` makes them when a word needs them)."""
+def any_word(page: str, lowered: bytes | None, words: tuple[str, ...], lower=None, latin: bool = False) -> bool:
+    """Whether any of `words` is in the page, case aside. `lowered` is the page's bytes, lowered, Latin-1 if
+    `latin`, else UTF-8; or None: `lower()` then gives (bytes, latin) when a word needs them."""
     plain, groups = _plan(words)
     if plain and any(w in page for w in plain):
         return True
     if not groups:
         return False
-    b = lowered if lowered is not None else lower()
+    if lowered is None:
+        lowered, latin = lower()
+    b = lowered
+    if latin:
+        groups = _plan(words, True)[1]
     for gate, group in groups:
         if gate is None:
             if group[0] in b:

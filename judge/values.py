@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import datetime as dt
 import re
+from functools import lru_cache
 from typing import Any
 
 from judge.dates import find_dates, parse_date
@@ -86,7 +87,18 @@ def to_int(v: Any) -> int | None:
         return None
     if isinstance(v, int | float):
         return int(v) if float(v).is_integer() else None
-    s = str(v).strip().lower()
+    if type(v) is str and len(v) <= 64:
+        return _str_int(v)  # a URL's or a field's value: the same few on every step
+    return _to_int(str(v))
+
+
+@lru_cache(maxsize=4096)
+def _str_int(s: str) -> int | None:
+    return _to_int(s)
+
+
+def _to_int(s: str) -> int | None:
+    s = s.strip().lower()
     m = _NUM.search(s)
     if m:
         try:

@@ -27,7 +27,7 @@ def test_any_word_matches_a_search_of_the_lowered_bytes():
         low = page.encode("utf-8", "replace").lower()
         want = any(w.lower().encode("utf-8") in low for w in words)
         assert any_word(page, low, words) is want, (words, page)
-        assert any_word(page, None, words, lambda: low) is want  # noqa: B023 - called before the loop moves on
+        assert any_word(page, None, words, lambda: (low, False)) is want  # noqa: B023 - called before the loop moves on
 
 
 def _slow_find_dates(text: str, locale: str):
@@ -83,3 +83,69 @@ def test_one_article_counts_as_str_count_does():
     for _ in range(5000):
         tree = "".join(rng.choice(bits) for _ in range(rng.randint(0, 8)))
         assert _one_article(tree) is (tree.count("] [article] [") == 1), tree
+
+
+def test_any_word_on_latin1_bytes_answers_as_on_utf8():
+    from judge.scan import page_bytes
+
+    rng = random.Random(5)
+    pool = [w for ws in LISTS for w in ws] + ["café", "→ next", "Éte", "naïve"]
+    for _ in range(1000):
+        words = tuple(rng.sample(pool, rng.randint(1, 8)))
+        page = _page(rng, [w.upper() if rng.random() < 0.3 else w for w in pool] + ["é", "À", "→", "★", "ÿ"])
+        low, latin = page_bytes(page)
+        want = any(w.lower().encode("utf-8") in page.encode("utf-8", "replace").lower() for w in words)
+        assert latin is all(ord(c) < 256 for c in page)
+        assert any_word(page, low, words, latin=latin) is want, (words, page)
+        assert any_word(page, None, words, lambda: (low, latin)) is want  # noqa: B023 - called before the loop moves on
+
+
+def test_split_url_is_urlsplit():
+    from urllib.parse import urlsplit
+
+    from judge.page import split_url
+
+    rng = random.Random(6)
+    alpha = "ab/?#&=:.%2 \t[]é-"
+    heads = ["http://", "https://", "HTTP://", "ftp://", "", "http:", "https://x.test", " http://"]
+    for _ in range(5000):
+        url = rng.choice(heads) + "".join(rng.choice(alpha) for _ in range(rng.randint(0, 24)))
+        try:
+            u = urlsplit(url)
+        except ValueError:
+            continue  # a bad bracketed host: urlsplit's own road raises it too
+        assert split_url(url) == (u.path, u.query, u.fragment), url
+
+
+def test_page_scans_answer_as_the_plain_searches():
+    from judge.page import Line, PageView
+
+    rng = random.Random(7)
+    names = ["Pool", "selected", "ed: true", "value: 12", "pressed: truechecked: true", "3", ""]
+    props = ["", " [checked: true]", " [pressed: true]", " [selected]", " [checked: false]", " [value: 250]",
+             " [value: 3, focused: true]", " [expanded: true]", " [selected: false]"]
+    for _ in range(3000):
+        lines = [f"[{i}] [{rng.choice(['checkbox', 'button', 'option', 'textbox'])}] [{rng.choice(names)}]"
+                 f"{rng.choice(props)}" for i in range(rng.randint(0, 8))]
+        tree = "\n".join(lines)
+        v = PageView("http://x.test/s?a=1", tree)
+        want = [Line(ln) for ln in lines if any(m in ln for m in ("checked: true", "pressed: true", "selected"))]
+        assert [ln.raw for ln in v.on_lines] == [ln.raw for ln in want if ln.on], tree
+        for x in ("1", "12", "3", "250", "x"):
+            assert v.has_value_text(x) is (f"value: {x}" in tree), (x, tree)
+
+
+def test_short_dates_ask_the_order_only_when_the_plain_scan_does():
+    from judge.dates import _find, find_dates, has_date, whole_iso
+
+    rng = random.Random(8)
+    chars = "0123456789-/. janfebmarch,st"
+    for _ in range(3000):
+        text = "".join(rng.choice(chars) for _ in range(rng.randint(1, 40)))
+        asked, plain_asked = [], []
+        got = find_dates(text, lambda: asked.append(1) or "eu")  # noqa: B023
+        want = _find(text, lambda: plain_asked.append(1) or "eu")  # noqa: B023
+        assert got == want and bool(asked) == bool(plain_asked), text
+        assert find_dates(text, "us") == _find(text, "us"), text
+        if whole_iso(text):
+            assert has_date("/p " + text + " x", "us"), text
