@@ -96,7 +96,7 @@ def _write_index(report_dir: str, out: str) -> None:
     for n in names:
         t.add(Cell(n, href=f"experiments/{n}.html"))
     write(index, render("experiment.html.j2", title="experiments", root="", run_label=out, name="index",
-                        has_viewer=False,
+                        has_viewer=False, plots=[],
                         what="The experiments written into this folder.", tables=[t], caveats=[CPU_CAVEAT], runs=[],
                         written=dt.datetime.now().strftime("%Y-%m-%d %H:%M"), json_name="*.json"))
 
