@@ -139,8 +139,8 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
             continue
         trained = _stage(exp, f"train-{ds}", lambda ds=ds: _train(exp, run, base, ds, train_steps, max_len,
                                                                    global_batch, lr, lora_modules))
-        models.append({"model": "student", "dataset": ds, "adapter": trained["adapter"], "examples": counts[ds],
-                       "train": trained})
+        models.append({"model": "student", "dataset": ds, "adapter": trained["adapter"],
+                       "examples": min(trained["examples_seen"], counts[ds]), "curated": counts[ds], "train": trained})
         if ds == "partial":
             serving = {"prompt_tokens": trained["serving"]["prompt_tokens"],
                        "max_new_tokens": trained["serving"]["max_new_tokens"]}
@@ -153,7 +153,7 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
             if m["model"] == "student" and m["dataset"] != "partial":
                 n = min(n, other_tasks)
             row = {"model": m["model"], "dataset": m["dataset"], "split": split, "examples": m["examples"],
-                   "tasks_asked": n}
+                   "curated": m.get("curated", m["examples"]), "tasks_asked": n}
             if m["model"] == "student" and not m["adapter"]:
                 rows.append({**row, "sr": None, "csr": None, "n": 0, "errors": {}, "step": None, "note": m["note"]})
                 continue

@@ -12,7 +12,7 @@ from typing import Any
 
 from report.tables import Table, pct
 
-COLUMNS = ["model", "training data", "examples", "tasks", "SR", "CSR", "ended in error", "element", "operation",
+COLUMNS = ["model", "training data", "examples trained on (curated)", "tasks", "SR", "CSR", "ended in error", "element", "operation",
            "step SR", "steps"]
 
 
@@ -29,7 +29,9 @@ def figures_table(exp: Any, rows: list[dict[str, Any]], split: str) -> Table:
             continue
         step = r.get("step") or {}
         rid = r.get("run")
-        t.add(r["model"], r["dataset"] or "-", "-" if r["examples"] is None else r["examples"], r.get("n", 0),
+        seen = "-" if r["examples"] is None else (f"{r['examples']} ({r['curated']})" if r.get("curated") else
+                                                  str(r["examples"]))
+        t.add(r["model"], r["dataset"] or "-", seen, r.get("n", 0),
               exp.cell(pct(r.get("sr")), rid), exp.cell(pct(r.get("csr")), rid), _errors(r.get("errors")),
               pct(step.get("element")), pct(step.get("op")), pct(step.get("step_sr")), step.get("n", "-"))
     t.note = ("Episodes: every task run to its end by the pipeline, scored by the oracle. Step accuracy: the "
