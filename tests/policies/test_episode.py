@@ -43,7 +43,7 @@ async def test_a_successful_episode_records_every_step():
     assert all(s.llm_tokens > 0 and s.parse_error is None for s in traj.steps)
     assert traj.steps[1].tabs[0].title == "Hotels in Paris"
     # what the teacher saw at the last step: its history, the URL and the page
-    last = reqs[-1]["messages"][1]["content"]
+    last = reqs[-1]["messages"][-1]["content"]  # the step itself: the demonstrations come before it as turns
     assert "1. type [1] [Paris]" in last and "2. click [11]" in last and "reasoning: Hotel Lumiere is listed." in last
     assert "URL: http://staylane.test/hotel/lumiere" in last and "[21] [button] [Reserve]" in last
     assert reqs[0]["messages"][0]["content"] == reqs[-1]["messages"][0]["content"]  # a cacheable prefix
@@ -90,7 +90,7 @@ async def test_action_errors_and_page_exceptions_are_recorded_and_shown_to_the_t
     assert traj.status == "stopped"
     assert "no element with id [77]" in traj.steps[0].action_error
     assert traj.steps[1].action_error == "RuntimeError: the widget threw"
-    assert "1. click [77]  (failed: no element with id [77]" in reqs[1]["messages"][1]["content"]
+    assert "1. click [77]  (failed: no element with id [77]" in reqs[1]["messages"][-1]["content"]
 
 
 async def test_a_browser_crash_propagates():
