@@ -77,7 +77,7 @@ def evaluate_student(out: str, base: str, adapter: str, concurrency: int, eval_t
 
     try:
         ev = run_eval(tasks="bookingarena-local", base_model=base, adapter=adapter, out=f"{out}/eval",
-                      judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=5, progress="lines",
+                      judges=["oracle"], limit=eval_tasks, concurrency=concurrency, max_steps=4, progress="lines",
                       eval_sites=eval_sites, train_sites=train_sites)
     except Exception as e:  # the trained student stays; say that the eval (not training) failed
         return {"eval_error": _cause(e)}
