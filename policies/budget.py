@@ -122,9 +122,9 @@ def fit_tree(tree: str, budget_tokens: int, count: Counter | None = None, query:
     """Return `tree` unchanged if it fits, else a cut of it that fits `budget_tokens` (`query`: the task's
     text, which ranks the lines that share its words first; see the module docstring)."""
     count = count or char_counter()
-    words = query_words(query) if query else frozenset()
     if count(tree) <= budget_tokens:
         return tree
+    words = query_words(query) if query else frozenset()
     # items: tree lines, and the marker lines of an earlier cut as fixed gaps (weight = lines they stand for)
     items: list[str] = []
     weight: list[int] = []

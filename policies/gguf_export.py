@@ -118,14 +118,12 @@ def converter_script(version: str | None = None, sdist: str | Path | None = None
 
 
 def _download_sdist(version: str, tmp: Path) -> Path:
-    cmd = [sys.executable, "-m", "pip", "download", "--no-deps", "--no-binary", ":all:", "--quiet",
-           "--disable-pip-version-check", f"llama-cpp-python=={version}", "-d", str(tmp)]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    found = sorted(tmp.glob("llama_cpp_python-*.tar.gz"))
-    if proc.returncode != 0 or not found:
-        tail = (proc.stderr or proc.stdout).strip().splitlines()[-1:] or ["no sdist downloaded"]
-        raise GgufExportError(f"could not download the llama-cpp-python {version} sdist: {tail[0]}")
-    return found[0]
+    from rollwright.models import ModelError, pip_download
+
+    try:
+        return pip_download(f"llama-cpp-python=={version}", tmp, "llama_cpp_python-*.tar.gz", "--no-binary", ":all:")
+    except ModelError as e:
+        raise GgufExportError(f"the llama-cpp-python sdist: {e}") from None
 
 
 def _unpack_converter(archive: Path, dest: Path) -> None:

@@ -25,7 +25,7 @@ from typing import Any
 
 from policies.base import previous
 from policies.chat_policy import ChatPolicy
-from policies.student_prompt import STUDENT_SYSTEM, PromptFit, student_user_text
+from policies.student_prompt import PromptFit, chat_messages, student_messages, student_user_text
 from rollwright.schema import Step, Task
 
 
@@ -49,9 +49,8 @@ class StudentPolicy(ChatPolicy):
     def messages(self, task: Task, observation: Any, history: list[Step], tree_budget: int, **_: Any) -> list[dict]:
         actions, _ = previous(history)
         if self.tree_only:
-            user = student_user_text(task.intent, actions, observation.url, observation.axtree or "",
-                                     tree_budget_tokens=tree_budget, count=self.count)
-            return [{"role": "system", "content": STUDENT_SYSTEM}, {"role": "user", "content": user}]
+            return student_messages(task.intent, actions, observation.url, observation.axtree or "",
+                                    tree_budget_tokens=tree_budget, count=self.count)
         user = student_user_text(task.intent, actions, observation.url, observation.axtree or "")
         fit = self.fit if tree_budget >= self.prompt_tokens else self._fit(tree_budget)  # the context retry
-        return [{"role": "system", "content": STUDENT_SYSTEM}, {"role": "user", "content": fit.fit(user)}]
+        return chat_messages(fit.fit(user))

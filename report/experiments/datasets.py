@@ -81,7 +81,6 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
     """`students`: the data sets to train a student on (all three by default; a short run may train fewer,
     and the table says which were not trained). `lora_modules`: q_proj and v_proj by default."""
     from actors.pipeline import collect
-    from actors.report import run_stats
     from actors.runtime import init_ray
     from judge.runs import curate_run
     from rollwright.config import CollectConfig
@@ -100,7 +99,7 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
         _stage(exp, "collect", lambda: collect(CollectConfig(
             tasks=f"generated:{tasks}:0", policy="scripted", judges=["rule", "oracle"], curate=True,
             agree=["rule", "oracle"], concurrency=concurrency, per_pool=concurrency, max_steps=30, out=run,
-            resume=True, progress="lines")) and True)
+            resume=True, progress="lines")) is not None)  # the stage records only that it finished
     exp.add_run("data", run, f"the scripted teacher on {tasks} generated training tasks, judged (rule, oracle)")
 
     def curate_all() -> dict[str, int]:
@@ -118,10 +117,8 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
     teacher: dict[str, Any] = {}
     for split, n in sizes.items():
         d = exp.run_dir(f"teacher-{split}")
-        teacher[split] = _stage(exp, f"teacher-{split}", lambda d=d, split=split, n=n: (_collected(
-            collect(CollectConfig(tasks=f"{split} ({SPLITS[split]})", policy="scripted", judges=["oracle"],
-                                  concurrency=concurrency, per_pool=concurrency, max_steps=30, out=d, resume=True,
-                                  progress="lines"), tasks=_teacher_tasks(split, n)), d, run_stats)))
+        teacher[split] = _stage(exp, f"teacher-{split}", lambda d=d, split=split, n=n: _teacher(
+            d, split, n, concurrency))
         exp.add_run(f"teacher-{split}", d, f"the scripted teacher on {n} {split} tasks ({SPLITS[split]})")
     from train.step_eval import held_out_steps
 
@@ -182,7 +179,15 @@ def run(out: str, run: str | None = None, tasks: int = 40, eval_tasks: int = 20,
     return _write(exp, rows, curve, base_model, tiny, train_steps, serving, run)
 
 
-def _collected(summary: Any, d: str, run_stats: Callable[[str], dict[str, Any]]) -> dict[str, Any]:
+def _teacher(d: str, split: str, n: int, concurrency: int) -> dict[str, Any]:
+    """The scripted teacher on a split's first `n` tasks (the ones every model of that split is given)."""
+    from actors.pipeline import collect
+    from actors.report import run_stats
+    from rollwright.config import CollectConfig
+
+    collect(CollectConfig(tasks=f"{split} ({SPLITS[split]})", policy="scripted", judges=["oracle"],
+                          concurrency=concurrency, per_pool=concurrency, max_steps=30, out=d, resume=True,
+                          progress="lines"), tasks=_teacher_tasks(split, n))
     return _episodes(run_stats(d), d)
 
 
